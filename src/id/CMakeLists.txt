@@ -1,5 +1,5 @@
 rtmsk_add_library(id
-  SOURCES ${RTMSK_ROOT}/src/id/inverse_dynamics.cpp
+  SOURCES ${RTMSK_ROOT}/src/id/inverse_dynamics.cpp ${RTMSK_ROOT}/src/id/tree_dynamics.cpp
   DEPS rtmsk_model)
 
 rtmsk_add_gtest(test_id_solver

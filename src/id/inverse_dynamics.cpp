@@ -5,6 +5,7 @@
 #include <cmath>
 
 #include "rtmsk/model/model.h"
+#include "tree_dynamics.h"
 
 namespace rtmsk::id {
 
@@ -17,12 +18,18 @@ struct InverseDynamics::Impl {
   SimTK::Vector residual;
   std::vector<double> mass;      // per bodies() index
   std::vector<SimTK::Vec3> com;  // per bodies() index
+  std::unique_ptr<detail::TreeDynamics> tree;
+  std::string simbody_reason;
 };
 
-InverseDynamics::InverseDynamics(std::shared_ptr<const model::Model> model)
+InverseDynamics::InverseDynamics(std::shared_ptr<const model::Model> model, Engine engine)
     : impl_(std::make_unique<Impl>()) {
   Impl& m = *impl_;
   m.model = std::move(model);
+  if (engine == Engine::Auto)
+    m.tree = detail::TreeDynamics::create(*m.model, &m.simbody_reason);
+  else
+    m.simbody_reason = "Simbody requested";
   m.state = m.model->defaultState();
   const int nu = m.state.getNU();
   const int nb = m.model->matter().getNumBodies();
@@ -40,6 +47,8 @@ InverseDynamics::InverseDynamics(std::shared_ptr<const model::Model> model)
 InverseDynamics::~InverseDynamics() = default;
 
 const model::Model& InverseDynamics::model() const { return *impl_->model; }
+bool InverseDynamics::usesRecursivePass() const { return impl_->tree != nullptr; }
+const std::string& InverseDynamics::simbodyReason() const { return impl_->simbody_reason; }
 
 Status InverseDynamics::solve(const std::vector<double>& q, const std::vector<double>& qd,
                               const std::vector<double>& qdd,
@@ -59,6 +68,10 @@ Status InverseDynamics::solve(const std::vector<double>& q, const std::vector<do
     for (int k = 0; k < 3; ++k)
       if (!std::isfinite(w.force[k]) || !std::isfinite(w.point[k]) || !std::isfinite(w.torque[k]))
         return Status::Rejected;
+  }
+  if (m.tree) {
+    m.tree->solve(q.data(), qd.data(), qdd.data(), wrenches, tau.data());
+    return Status::Ok;
   }
   // The file's values go in as they are, dependent (coupled) coordinates included, as
   // InverseDynamicsTool sets every q from its spline.

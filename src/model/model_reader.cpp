@@ -771,6 +771,15 @@ class Reader {
     info.X_BM = d.X_BM;
     info.reversed = reversed;
     info.mobod = index;
+    for (const AxisDesc& a : d.axes) {
+      TransformAxisInfo axis;
+      axis.axis = a.axis;
+      axis.function = a.function;
+      for (size_t k = 0; k < d.coordinates.size(); ++k)
+        if (!a.coordinates.empty() && d.coordinates[k].name == a.coordinates[0])
+          axis.mobility = static_cast<int>(k);
+      info.axes.push_back(std::move(axis));
+    }
     for (size_t k = 0; k < d.coordinates.size(); ++k) {
       CoordinateInfo c = d.coordinates[k];
       for (const CoordinateInfo& other : pending_)

@@ -1,11 +1,14 @@
 // InverseDynamics per-frame solver: input checks, and physics an independent derivation gives.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <atomic>
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
+#include <filesystem>
 #include <new>
+#include <random>
 
 #include "rtmsk/id/inverse_dynamics.h"
 #include "rtmsk/io/data_path.h"
@@ -98,11 +101,77 @@ TEST(IdSolver, ReportsHeapAllocationsPerSolve) {
   const long before = g_allocations.load();
   for (int k = 0; k < 10; ++k) ASSERT_EQ(id.solve(q, qd, qdd, w, tau), Status::Ok);
   const long per_solve = (g_allocations.load() - before) / 10;
-  std::printf("heap allocations per solve(): %ld (inside Simbody's FunctionBased mobilizers)\n",
-              per_solve);
-  // rtmsk's own code allocates nothing; Simbody's MobilizedBody::FunctionBased builds a small
-  // SimTK::Vector per transform axis evaluation. Bound it so regressions in our code show.
-  EXPECT_LE(per_solve, 12 * 6 * 4);
+  std::printf("heap allocations per solve(): %ld (recursive pass: %s)\n", per_solve,
+              id.usesRecursivePass() ? "yes" : "no");
+  ASSERT_TRUE(id.usesRecursivePass()) << id.simbodyReason();
+  EXPECT_EQ(per_solve, 0);
+}
+
+// rtmsk's recursive Newton-Euler pass against Simbody's residual-force pass (the path validated
+// against OpenSim's ID outputs) on random states and wrenches, for every model in the data.
+TEST(IdSolver, RecursivePassEqualsSimbodyOnEveryModel) {
+  namespace fs = std::filesystem;
+  const fs::path root = rtmsk::io::dataFile("opensim-models");
+  std::vector<fs::path> files;
+  for (const fs::path& dir : {root, fs::path(rtmsk::io::dataFile("opensim-core"))})
+    for (const auto& e : fs::recursive_directory_iterator(dir))
+      if (e.path().extension() == ".osim") files.push_back(e.path());
+  std::sort(files.begin(), files.end());
+  ASSERT_GE(files.size(), 20u) << "models under RTMSK_DATA";
+  std::mt19937 rng(7);
+  std::uniform_real_distribution<double> u(-1, 1);
+  int fast = 0;
+  for (const fs::path& f : files) {
+    std::shared_ptr<const Model> model;
+    try {
+      model = Model::load(f.string());
+    } catch (const std::exception& e) {
+      ADD_FAILURE() << f << ": " << e.what();
+      continue;
+    }
+    InverseDynamics mine(model), simbody(model, rtmsk::id::Engine::Simbody);
+    if (!mine.usesRecursivePass()) {
+      std::printf("%-60s Simbody path: %s\n", f.filename().c_str(), mine.simbodyReason().c_str());
+      continue;
+    }
+    ++fast;
+    const auto& coords = model->coordinates();
+    const size_t n = coords.size();
+    const int nb = static_cast<int>(model->bodies().size());
+    double worst = 0, scale = 1;
+    size_t worst_coord = 0;
+    for (int trial = 0; trial < 20; ++trial) {
+      std::vector<double> q(n), qd(n), qdd(n), t1(n), t2(n);
+      for (size_t i = 0; i < n; ++i) {
+        const auto& c = coords[i];
+        // Within the coordinate's range, at most +-2 (rad or m: some files give +-50 m).
+        const double lo = std::max(c.range_min, -2.0), hi = std::min(c.range_max, 2.0);
+        q[i] = 0.5 * (lo + hi) + 0.5 * (hi - lo) * u(rng);
+        qd[i] = 3 * u(rng);
+        qdd[i] = 20 * u(rng);
+      }
+      std::vector<ExternalWrench> w(2);
+      for (auto& x : w) {
+        x.body = 1 + static_cast<int>((u(rng) + 1) * 0.5 * (nb - 2));
+        x.force = SimTK::Vec3(100 * u(rng), 500 * u(rng), 100 * u(rng));
+        x.point = SimTK::Vec3(u(rng), u(rng), u(rng));
+        x.torque = SimTK::Vec3(10 * u(rng), 10 * u(rng), 10 * u(rng));
+      }
+      ASSERT_EQ(mine.solve(q, qd, qdd, w, t1), Status::Ok);
+      ASSERT_EQ(simbody.solve(q, qd, qdd, w, t2), Status::Ok);
+      for (size_t i = 0; i < n; ++i) {
+        if (std::abs(t1[i] - t2[i]) > worst) {
+          worst = std::abs(t1[i] - t2[i]);
+          worst_coord = i;
+        }
+        scale = std::max(scale, std::abs(t2[i]));
+      }
+    }
+    std::printf("%-40s max |tau - Simbody| %.3g at %s (largest tau %.3g)\n", f.filename().c_str(),
+                worst, coords[worst_coord].name.c_str(), scale);
+    EXPECT_LE(worst, 1e-9 * scale) << f;
+  }
+  EXPECT_GE(fast, 20);
 }
 
 }  // namespace

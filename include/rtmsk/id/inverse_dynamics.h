@@ -21,12 +21,22 @@ struct ExternalWrench {
 
 enum class Status { Ok, Rejected };
 
-/// Per-instance solver (owns its SimTK::State); the model is shared read-only.
-/// solve() allocates nothing after construction and never throws.
+/// How solve() computes: Auto uses rtmsk's own recursive Newton-Euler pass over the model's
+/// joints (no SimTK::State, ~5x faster) whenever every joint is of a kind it handles, and
+/// Simbody's calcResidualForceIgnoringConstraints otherwise (BallJoint, FreeJoint,
+/// EllipsoidJoint, reversed joints); Simbody forces the latter. Both give the same numbers.
+enum class Engine { Auto, Simbody };
+
+/// Per-instance solver (owns its scratch state); the model is shared read-only.
+/// solve() never throws; with the recursive pass it allocates nothing after construction.
 class InverseDynamics {
  public:
-  explicit InverseDynamics(std::shared_ptr<const model::Model> model);
+  explicit InverseDynamics(std::shared_ptr<const model::Model> model, Engine engine = Engine::Auto);
   ~InverseDynamics();
+
+  /// True when solve() uses rtmsk's recursive pass; otherwise why not is in simbodyReason().
+  bool usesRecursivePass() const;
+  const std::string& simbodyReason() const;
 
   /// q, qd, qdd in OpenSim coordinate order (rad, rad/s, rad/s^2 / m...). `tau` receives one
   /// generalized force per coordinate (N m or N). Rejected on wrong sizes or non-finite input.

@@ -13,6 +13,8 @@
 
 namespace rtmsk::model {
 
+class ScalarFunction;
+
 /// Malformed or unsupported model; what() names the file, line and element.
 class ModelError : public std::runtime_error {
  public:
@@ -63,6 +65,16 @@ struct MarkerInfo {
   bool fixed = false;
 };
 
+/// One TransformAxis of a CustomJoint's SpatialTransform. Rotations (rotation1..3) turn by
+/// function(q) about `axis` of the frame the preceding rotations reached (body-fixed sequence,
+/// as Simbody's FunctionBased mobilizer); translations (translation1..3) move by function(q)
+/// along `axis` of the parent frame F. `axis` is as the file gives it (not normalized).
+struct TransformAxisInfo {
+  SimTK::Vec3 axis{0};
+  int mobility = -1;  ///< index into JointInfo::coordinates; -1: a constant function
+  std::shared_ptr<const ScalarFunction> function;
+};
+
 /// A joint as read (OpenSim JointSet order).
 struct JointInfo {
   std::string name;
@@ -74,6 +86,7 @@ struct JointInfo {
   std::vector<int> coordinates;  ///< indices into coordinates(), in the joint's mobility order
   bool reversed = false;         ///< the mobilizer runs child -> parent in the multibody tree
   SimTK::MobilizedBodyIndex mobod;
+  std::vector<TransformAxisInfo> axes;  ///< CustomJoint: rotation1..3, translation1..3; else empty
 };
 
 /// CoordinateCouplerConstraint: dependent = scale * f(independent...).
