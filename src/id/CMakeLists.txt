@@ -1,5 +1,6 @@
 rtmsk_add_library(id
   SOURCES ${RTMSK_ROOT}/src/id/inverse_dynamics.cpp ${RTMSK_ROOT}/src/id/tree_dynamics.cpp
+    ${RTMSK_ROOT}/src/id/coordinate_forces.cpp
   DEPS rtmsk_model)
 
 rtmsk_add_gtest(test_id_solver
@@ -7,4 +8,7 @@ rtmsk_add_gtest(test_id_solver
   LIBS rtmsk_id)
 rtmsk_add_benchmark(bench_id
   SOURCES ${RTMSK_ROOT}/bench/id.cpp
+  LIBS rtmsk_id)
+rtmsk_add_gtest(test_id_coordinate_forces
+  SOURCES ${RTMSK_ROOT}/test/id/test_coordinate_forces.cpp
   LIBS rtmsk_id)

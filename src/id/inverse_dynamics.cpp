@@ -9,6 +9,15 @@
 
 namespace rtmsk::id {
 
+namespace {
+// Passive model forces help the motion: the residual the actuators must supply drops by them.
+void subtractCoordinateForces(const CoordinateForces& forces, const std::vector<double>& q,
+                              const std::vector<double>& qd, std::vector<double>& tau) {
+  for (const auto& f : forces.forces())
+    tau[f.coordinate] -= CoordinateForces::generalizedForce(f, q[f.coordinate], qd[f.coordinate]);
+}
+}  // namespace
+
 struct InverseDynamics::Impl {
   std::shared_ptr<const model::Model> model;
   SimTK::State state;
@@ -20,12 +29,14 @@ struct InverseDynamics::Impl {
   std::vector<SimTK::Vec3> com;  // per bodies() index
   std::unique_ptr<detail::TreeDynamics> tree;
   std::string simbody_reason;
+  CoordinateForces coordinate_forces;
 };
 
 InverseDynamics::InverseDynamics(std::shared_ptr<const model::Model> model, Engine engine)
     : impl_(std::make_unique<Impl>()) {
   Impl& m = *impl_;
   m.model = std::move(model);
+  m.coordinate_forces = CoordinateForces(*m.model);
   if (engine == Engine::Auto)
     m.tree = detail::TreeDynamics::create(*m.model, &m.simbody_reason);
   else
@@ -47,6 +58,12 @@ InverseDynamics::InverseDynamics(std::shared_ptr<const model::Model> model, Engi
 InverseDynamics::~InverseDynamics() = default;
 
 const model::Model& InverseDynamics::model() const { return *impl_->model; }
+const CoordinateForces& InverseDynamics::coordinateForces() const {
+  return impl_->coordinate_forces;
+}
+int InverseDynamics::excludeForces(const std::vector<std::string>& names) {
+  return impl_->coordinate_forces.exclude(names);
+}
 bool InverseDynamics::usesRecursivePass() const { return impl_->tree != nullptr; }
 const std::string& InverseDynamics::simbodyReason() const { return impl_->simbody_reason; }
 
@@ -71,6 +88,7 @@ Status InverseDynamics::solve(const std::vector<double>& q, const std::vector<do
   }
   if (m.tree) {
     m.tree->solve(q.data(), qd.data(), qdd.data(), wrenches, tau.data());
+    subtractCoordinateForces(m.coordinate_forces, q, qd, tau);
     return Status::Ok;
   }
   // The file's values go in as they are, dependent (coupled) coordinates included, as
@@ -106,6 +124,7 @@ Status InverseDynamics::solve(const std::vector<double>& q, const std::vector<do
   matter.calcResidualForceIgnoringConstraints(m.state, m.mobility_forces, m.body_forces, m.udot,
                                               m.residual);
   for (size_t i = 0; i < n; ++i) tau[i] = m.residual[coords[i].u_index];
+  subtractCoordinateForces(m.coordinate_forces, q, qd, tau);
   return Status::Ok;
 }
 

@@ -191,6 +191,7 @@ Table parseStorage(const std::string& content, const std::string& path,
   }
 
   const size_t elem = table.elementSize();
+  size_t repeated_rows = 0;
   const size_t width = ncols * elem;
   const size_t expected_rows =
       declared_rows > 0 ? static_cast<size_t>(declared_rows) : lines.size() - li;
@@ -221,6 +222,16 @@ Table parseStorage(const std::string& content, const std::string& path,
     if (!table.time.empty() && t < table.time.back()) {
       table.warnings.push_back(warning(path, line_no, "time decreases"));
     }
+    if (!table.time.empty() && t == table.time.back()) {
+      // OpenSim's Storage::append replaces the last row when the time repeats (OpenSim's own
+      // walk_subject01_Kinematics_q.sto ends with a doubled row); do the same, and say so.
+      table.warnings.push_back(warning(
+          path, line_no,
+          "time " + std::string(cells[0]) + " repeats the previous row's: this row replaces it"));
+      table.time.pop_back();
+      table.values.resize(table.values.size() - ncols * elem);
+      ++repeated_rows;
+    }
     table.time.push_back(t);
     for (size_t c = 0; c < ncols; ++c) {
       const std::string_view cell = cells[c + 1];
@@ -249,10 +260,11 @@ Table parseStorage(const std::string& content, const std::string& path,
       }
     }
   }
-  if (declared_rows >= 0 && static_cast<size_t>(declared_rows) != table.rows()) {
+  if (declared_rows >= 0 && static_cast<size_t>(declared_rows) != table.rows() + repeated_rows) {
     table.warnings.push_back(warning(path, last_line + 1,
                                      "header says " + std::to_string(declared_rows) +
-                                         " rows but the file has " + std::to_string(table.rows())));
+                                         " rows but the file has " +
+                                         std::to_string(table.rows() + repeated_rows)));
   }
 
   // Degrees: caller > inDegrees= > "Angles are in ..." (v0) > OpenSim's rule that version-0

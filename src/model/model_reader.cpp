@@ -593,12 +593,13 @@ class Reader {
     for (const XmlElement* f : objectsOf(model.child("ForceSet"))) {
       if (endsWith(f->tag, "Muscle"))
         ++m_.muscle_count;
-      else
+      else if (f->tag != "CoordinateLimitForce" && f->tag != "SpringGeneralizedForce" &&
+               !endsWith(f->tag, "Actuator"))  // applied by id, resp. solved for by so
         ++others[f->tag];
     }
     for (const auto& [tag, n] : others)
       warnings_[tag] = "ForceSet: " + std::to_string(n) + " " + tag +
-                       " not modelled by rtmsk::model (they apply no force in ID)";
+                       " not modelled by rtmsk (they apply no force in ID or SO)";
     for (const char* set : {"ControllerSet", "ContactGeometrySet", "ProbeSet"}) {
       const size_t n = objectsOf(model.child(set)).size();
       if (n > 0) warnings_[set] = std::string(set) + ": " + std::to_string(n) + " objects ignored";

@@ -49,13 +49,24 @@ int runInverseDynamicsTool(const io::XmlDocument& setup, const ToolOptions& opti
   if (tool.tag != "InverseDynamicsTool") tool.fail("not an InverseDynamicsTool");
   std::shared_ptr<const Model> model = detail::loadSetupModel(setup, options, log);
 
-  // Forces to exclude: OpenSim disables them; rtmsk applies no model forces at all, so say so
-  // when the setup would have kept muscles.
+  // Forces to exclude: OpenSim disables them (names, or groups of the model's ForceSet). rtmsk's
+  // ID applies the passive coordinate forces (id::CoordinateForces) and never muscle forces, so
+  // say so when the setup would have kept muscles.
   bool muscles_excluded = false;
+  std::vector<std::string> excluded;
+  bool exclude_all = false;
+  const io::XmlElement* force_set = model->document().object().child("ForceSet");
+  const io::XmlElement* groups = force_set ? force_set->child("groups") : nullptr;
   for (const auto& f : tool.getStrings("forces_to_exclude")) {
     std::string u = f;
     for (auto& ch : u) ch = static_cast<char>(std::toupper(static_cast<unsigned char>(ch)));
     if (u == "MUSCLES" || u == "ALL" || u == "ACTUATORS") muscles_excluded = true;
+    if (u == "ALL") exclude_all = true;
+    excluded.push_back(f);
+    if (groups)
+      for (const io::XmlElement& g : groups->children)
+        if (g.name() == f)
+          for (const auto& member : g.getStrings("members")) excluded.push_back(member);
   }
   if (!muscles_excluded && model->muscleCount() > 0)
     log << "warning: forces_to_exclude keeps the muscles; rtmsk's ID applies no muscle forces\n";
@@ -106,6 +117,12 @@ int runInverseDynamicsTool(const io::XmlDocument& setup, const ToolOptions& opti
   const size_t first = findIndex(coords.time, start), last = findIndex(coords.time, final_time);
 
   id::InverseDynamics solver(model);
+  if (exclude_all)
+    for (const auto& f : solver.coordinateForces().forces()) excluded.push_back(f.name);
+  solver.excludeForces(excluded);
+  for (const auto& f : solver.coordinateForces().forces())
+    log << "applying " << f.type << " '" << f.name << "' on "
+        << model->coordinates()[f.coordinate].name << "\n";
   SimTK::State state = model->defaultState();
   std::vector<double> q(n), qd(n), qdd(n), tau(n);
   std::vector<id::ExternalWrench> wrenches;

@@ -144,7 +144,10 @@ TEST(Storage, EveryStoAndMotInTheDataParses) {
     SCOPED_TRACE(f);
     Table t;
     ASSERT_NO_THROW(t = readStorage(f)) << f;
-    EXPECT_TRUE(t.warnings.empty()) << f << ": " << (t.warnings.empty() ? "" : t.warnings[0]);
+    // The one tolerated inconsistency in the data: a repeated time row (kept once, as OpenSim).
+    size_t repeated = 0;
+    for (const auto& w : t.warnings) repeated += w.find("repeats") != std::string::npos;
+    EXPECT_EQ(t.warnings.size(), repeated) << f << ": " << t.warnings[0];
     ASSERT_GT(t.rows(), 0u);
     ASSERT_GT(t.columns(), 0u);
     ASSERT_EQ(t.values.size(), t.rows() * t.width());
@@ -152,7 +155,7 @@ TEST(Storage, EveryStoAndMotInTheDataParses) {
     for (const char* key : {"nRows", "datarows"}) {
       auto it = t.metadata.find(key);
       if (it != t.metadata.end()) {
-        EXPECT_EQ(std::to_string(t.rows()), it->second) << key;
+        EXPECT_EQ(std::to_string(t.rows() + repeated), it->second) << key;
       }
     }
     for (const char* key : {"nColumns", "datacolumns"}) {
@@ -283,6 +286,20 @@ TEST(Storage, TinyNegativeStartTimeAndTwentyDecimals) {
   EXPECT_DOUBLE_EQ(t.at(0, 0), 0.00104424037683494640);
   EXPECT_DOUBLE_EQ(t.time.back(), 0.99999939999998499000);
   EXPECT_DOUBLE_EQ(t.at(120, t.require("BRA")), 0.00001904294471691631);
+}
+
+// OpenSim's own SO test input ends with the row for t = 2.499 twice; Storage keeps one (the
+// later replaces the earlier), so splines downstream see strictly increasing time.
+TEST(Storage, RepeatedTimeRowReplacesThePreviousAsOpenSimStorage) {
+  const std::string path =
+      dataFile("opensim-core/Applications/Analyze/tests/resources/walk_subject01_Kinematics_q.sto");
+  const auto t = readStorage(path);
+  EXPECT_EQ(t.rows(), 2536u);  // nRows=2537 data rows in the file, the last two at t = 2.499
+  for (size_t r = 1; r < t.rows(); ++r) ASSERT_GT(t.time[r], t.time[r - 1]) << r;
+  EXPECT_DOUBLE_EQ(t.time.back(), 2.499);
+  bool warned = false;
+  for (const auto& w : t.warnings) warned |= w.find("repeats") != std::string::npos;
+  EXPECT_TRUE(warned);
 }
 
 TEST(Storage, V3QuaternionTable) {

@@ -6,6 +6,7 @@
 #include <string>
 #include <vector>
 
+#include "rtmsk/id/coordinate_forces.h"
 #include "rtmsk/model/model.h"
 
 namespace rtmsk::id {
@@ -33,6 +34,12 @@ class InverseDynamics {
  public:
   explicit InverseDynamics(std::shared_ptr<const model::Model> model, Engine engine = Engine::Auto);
   ~InverseDynamics();
+
+  /// The model's passive coordinate forces (CoordinateLimitForce, SpringGeneralizedForce) that
+  /// solve() applies with gravity and the wrenches, as OpenSim's ID and SO do.
+  const CoordinateForces& coordinateForces() const;
+  /// Drops model forces by name (the ID setup's forces_to_exclude); returns how many.
+  int excludeForces(const std::vector<std::string>& names);
 
   /// True when solve() uses rtmsk's recursive pass; otherwise why not is in simbodyReason().
   bool usesRecursivePass() const;
