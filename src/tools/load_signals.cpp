@@ -72,6 +72,10 @@ LoadSignals::LoadSignals(const std::string& xml, const model::Model& model, std:
     : impl_(std::make_unique<Impl>()) {
   impl_->model = &model;
   const io::ExternalLoadsSpec spec = io::readExternalLoads(xml);
+  if (spec.datafile.empty() && spec.forces.empty() && !spec.other_forces.empty())
+    error(xml + ": ExternalLoads holds only " + spec.other_forces.front() +
+          " (the OpenSim 2.x form with inline functions), which rtmsk does not read; give "
+          "ExternalForce objects and a <datafile> (e.g. the trial's _grf.xml)");
   if (spec.datafile.empty()) error(xml + ": ExternalLoads names no datafile");
   if (!std::filesystem::exists(spec.datafile))
     error(xml + ": ExternalLoads datafile '" + spec.datafile + "' does not exist");
