@@ -82,6 +82,33 @@ double CoordinateForces::generalizedForce(const Force& f, double q, double qd) {
   return -f.k_up * up * (q - f.q_up) + f.k_low * low * (f.q_low - q) - f.damping * (up + low) * qd;
 }
 
+double CoordinateForces::potentialEnergy(const Force& f, double q) {
+  if (f.type == "SpringGeneralizedForce")
+    return 0.5 * f.stiffness * (q - f.rest_length) * (q - f.rest_length);
+  double k = 0, delta = 0;
+  if (q > f.q_up) {
+    k = f.k_up;
+    delta = q - f.q_up;
+  } else if (q < f.q_low) {
+    k = f.k_low;
+    delta = f.q_low - q;
+  } else {
+    return 0;
+  }
+  const double w = f.width;
+  // The integral of k * step(x) * x over the penetration; past the transition, the quintic's
+  // integral (5/14 - 1/2) k w^2 plus the linear spring's.
+  if (delta >= w) return k * ((-2.0 / 14.0) * w * w + 0.5 * delta * delta);
+  const double x = delta / w;
+  return k * x * x * x * (2.0 - 2.5 * x + (6.0 / 7.0) * x * x) * delta * delta;
+}
+
+const CoordinateForces::Force* CoordinateForces::find(const std::string& name) const {
+  for (const Force& f : forces_)
+    if (f.name == name) return &f;
+  return nullptr;
+}
+
 void CoordinateForces::add(const double* q, const double* qd, double* out) const {
   for (const Force& f : forces_)
     out[f.coordinate] += generalizedForce(f, q[f.coordinate], qd[f.coordinate]);

@@ -4,8 +4,11 @@ rtmsk_add_library(muscle
     ${RTMSK_ROOT}/src/muscle/pennation.cpp
     ${RTMSK_ROOT}/src/muscle/muscle_model.cpp
     ${RTMSK_ROOT}/src/muscle/wrap_object.cpp
+    ${RTMSK_ROOT}/src/muscle/wrap_torus.cpp
+    ${RTMSK_ROOT}/src/muscle/wrap_obst.cpp
     ${RTMSK_ROOT}/src/muscle/path.cpp
     ${RTMSK_ROOT}/src/muscle/moment_arm_library.cpp
+    ${RTMSK_ROOT}/src/muscle/constraint_projection.cpp
   DEPS rtmsk_io rtmsk_model Eigen3::Eigen)
 
 # `rtmsk_moment_arms MODEL.osim -o FILE` (./rtmsk moment-arms): fits the moment-arm library.
@@ -24,8 +27,29 @@ rtmsk_add_gtest(test_muscle_paths
   SOURCES ${RTMSK_ROOT}/test/muscle/path_test.cpp
   LIBS rtmsk_muscle)
 
+# WrapTorus (and the obstacle wrap classes) on small generated models: geometry checks and
+# r = -dL/dq (no OpenSim reference output exists for them).
+rtmsk_add_gtest(test_muscle_wrap_torus
+  SOURCES ${RTMSK_ROOT}/test/muscle/wrap_torus_test.cpp
+  LIBS rtmsk_muscle)
+
+rtmsk_add_gtest(test_muscle_wrap_obstacles
+  SOURCES ${RTMSK_ROOT}/test/muscle/wrap_obst_test.cpp
+  LIBS rtmsk_muscle)
+
 rtmsk_add_gtest(test_muscle_moment_arm_library
   SOURCES ${RTMSK_ROOT}/test/muscle/moment_arm_library_test.cpp
+  LIBS rtmsk_muscle)
+
+# CoordinateCouplerConstraint moment arms (OpenSim's MomentArmSolver projection) against central
+# differences and Simbody's projectU (Rajagopal2016, leg6dof9musc).
+rtmsk_add_gtest(test_muscle_coupler_moment_arms
+  SOURCES ${RTMSK_ROOT}/test/muscle/coupler_moment_arm_test.cpp
+  LIBS rtmsk_muscle)
+
+# Lengths across gait2392's ConditionalPathPoint switches: continuous where the geometry is.
+rtmsk_add_gtest(test_muscle_conditional_continuity
+  SOURCES ${RTMSK_ROOT}/test/muscle/conditional_continuity_test.cpp
   LIBS rtmsk_muscle)
 
 # Schutte1993Muscle_Deprecated: isometric equilibrium and the SO tool on arm26 (needs the tools

@@ -13,6 +13,7 @@
 #include <stdexcept>
 
 #include "rtmsk/model/model.h"
+#include "rtmsk/muscle/constraint_projection.h"
 #include "rtmsk/muscle/muscle_model.h"
 #include "rtmsk/muscle/path.h"
 
@@ -233,10 +234,17 @@ MomentArmLibrary MomentArmLibrary::fit(const model::Model& model, const FitOptio
   for (int c = 0; c < nc; ++c)
     if (!coords[c].locked && !coords[c].constrained && !coords[c].prescribed) free.push_back(c);
 
-  // Exact length and moment arms at q.
+  // Exact length and moment arms at q. The lengths follow the couplers (Model::setQ), so the
+  // arms fitted (and given by the library) about an independent coordinate are the projected
+  // ones, -dL/dq with the dependents following (OpenSim's MomentArmSolver): SO uses them as is.
+  CouplerProjection projection(model);
   auto exact = [&](const std::vector<double>& qq) {
     model.setQ(s, qq);
     model.system().realize(s, SimTK::Stage::Position);
+    if (!projection.empty()) {
+      const std::vector<double> qs = model.getQ(s);
+      projection.update(qs.data());
+    }
   };
 
   for (size_t m = 0; m < paths.size(); ++m) {
@@ -253,6 +261,7 @@ MomentArmLibrary MomentArmLibrary::fit(const model::Model& model, const FitOptio
       }
       exact(q);
       paths[m].momentArms(s, ws, r.data());
+      projection.projectMomentArms(r.data());
       for (int c = 0; c < nc; ++c) peak[c] = std::max(peak[c], std::fabs(r[c]));
     }
     for (int c : free)
@@ -282,6 +291,7 @@ MomentArmLibrary MomentArmLibrary::fit(const model::Model& model, const FitOptio
       }
       exact(q);
       paths[m].momentArms(s, ws, r.data());
+      projection.projectMomentArms(r.data());
       return paths[m].length(s);
     };
     const int samples = std::max(terms * options.samples_per_term, 20);

@@ -154,6 +154,8 @@ void tangentCandidates(double radius, const Vec3& p, Vec3& foot, double& foot_di
   rb = pp - d * uu;
 }
 
+}  // namespace
+
 int wrapCylinder(const WrapObjectSpec& w, bool single_wrap, const Vec3& p1, const Vec3& p2,
                  WrapResult& out) {
   const double radius = w.radius, r2 = radius * radius;
@@ -299,6 +301,8 @@ int wrapCylinder(const WrapObjectSpec& w, bool single_wrap, const Vec3& p1, cons
   spiralPath(w, single_wrap, p1, p2, long_wrap, out);
   return code;
 }
+
+namespace {
 
 // ---------------------------------------------------------------------------------------------
 // WrapEllipsoid (Frans / fan hybrid, midpoint, axial), computed in coordinates scaled so the
@@ -700,6 +704,9 @@ WrapType typeOf(const std::string& tag) {
   if (tag == "WrapCylinder") return WrapType::Cylinder;
   if (tag == "WrapEllipsoid") return WrapType::Ellipsoid;
   if (tag == "WrapSphere") return WrapType::Sphere;
+  if (tag == "WrapTorus") return WrapType::Torus;
+  if (tag == "WrapCylinderObst") return WrapType::CylinderObst;
+  if (tag == "WrapSphereObst") return WrapType::SphereObst;
   return WrapType::Unsupported;
 }
 
@@ -756,8 +763,8 @@ void readSet(const io::XmlElement& owner, const io::XmlElement& set, const model
     w.body = body;
     w.active = e.getBoolOr("active", true);
     const Vec3 xyz = vec3Or(e, "xyz_body_rotation", Vec3(0));  // body-fixed X, Y, Z angles
-    const SimTK::Rotation R(SimTK::BodyRotationSequence, xyz[0], SimTK::XAxis, xyz[1],
-                            SimTK::YAxis, xyz[2], SimTK::ZAxis);
+    const SimTK::Rotation R(SimTK::BodyRotationSequence, xyz[0], SimTK::XAxis, xyz[1], SimTK::YAxis,
+                            xyz[2], SimTK::ZAxis);
     w.X_BW = X_BF * SimTK::Transform(R, vec3Or(e, "translation", Vec3(0)));
     quadrantOf(e, w);
     if (w.type == WrapType::Cylinder) {
@@ -771,6 +778,37 @@ void readSet(const io::XmlElement& owner, const io::XmlElement& set, const model
     } else if (w.type == WrapType::Sphere) {
       w.radius = e.getDoubleOr("radius", 1.0);
       if (!(w.radius >= 0)) e.fail("radius must be >= 0");
+    } else if (w.type == WrapType::Torus) {
+      // OpenSim 4's defaults and its finalizeFromProperties checks.
+      w.inner_radius = e.getDoubleOr("inner_radius", 0.01);
+      w.outer_radius = e.getDoubleOr("outer_radius", 0.05);
+      if (!(w.inner_radius > 0) || !(w.outer_radius > 0))
+        e.fail("inner_radius and outer_radius must be > 0");
+      if (!(w.outer_radius > w.inner_radius)) e.fail("outer_radius must exceed inner_radius");
+    } else if (w.type == WrapType::CylinderObst) {
+      // OpenSim 4's defaults; a zero radius, which OpenSim accepts, would give NaN lengths.
+      w.radius = e.getDoubleOr("radius", 1.0);
+      w.length = e.getDoubleOr("length", 1.0);
+      if (!(w.radius > 0) || !(w.length >= 0)) e.fail("radius must be > 0 and length >= 0");
+      std::string dir = e.getStringOr("wrapDirection", "");
+      if (dir.empty()) dir = e.getStringOr("wrap_direction", "righthand");
+      auto is = [&](std::initializer_list<const char*> names) {
+        for (const char* n : names)
+          if (dir == n) return true;
+        return false;
+      };
+      if (is({"righthand", "right", "righthanded", "Righthand", "Right", "Righthanded",
+              "Unassigned"})) {
+        w.wrap_direction = 1;
+      } else if (is({"lefthand", "left", "lefthanded", "Lefthand", "Left", "Lefthanded"})) {
+        w.wrap_direction = -1;
+      } else {
+        e.fail("wrapDirection '" + dir + "' is not righthand or lefthand");
+      }
+    } else if (w.type == WrapType::SphereObst) {
+      w.radius = e.getDoubleOr("radius", 0.05);
+      w.length = e.getDoubleOr("length", 0.1);
+      if (!(w.radius > 0) || !(w.length > 0)) e.fail("radius and length must be > 0");
     }
     out.push_back(std::move(w));
   }
@@ -903,6 +941,12 @@ int wrapLine(const WrapObjectSpec& w, WrapMethod method, bool single_wrap, const
       return Ellipsoid(w, method).wrap(p1, p2, out);
     case WrapType::Sphere:
       return wrapSphere(w, p1, p2, out);
+    case WrapType::Torus:
+      return wrapTorus(w, single_wrap, p1, p2, out);
+    case WrapType::CylinderObst:
+      return wrapCylinderObst(w, p1, p2, out);
+    case WrapType::SphereObst:
+      return wrapSphereObst(w, p1, p2, out);
     default:
       out = WrapResult();
       return kNoWrap;

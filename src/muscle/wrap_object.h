@@ -1,7 +1,8 @@
-// OpenSim wrap objects (WrapCylinder, WrapEllipsoid, WrapSphere) and the wrapping of one straight
-// path segment over one of them, as OpenSim's WrapObject::wrapLine does it (same tangent-point
-// searches, same tolerances and sampling, so lengths match OpenSim's to round-off). Internal to the
-// muscle module; path.cpp applies them to a GeometryPath (PathWrapSet).
+// OpenSim wrap objects (WrapCylinder, WrapEllipsoid, WrapSphere, WrapTorus, WrapCylinderObst,
+// WrapSphereObst) and the wrapping of one straight path segment over one of them, as OpenSim's
+// WrapObject::wrapLine does it (same tangent-point searches, same tolerances and sampling, so
+// lengths match OpenSim's to round-off). Internal to the muscle module; path.cpp applies them to a
+// GeometryPath (PathWrapSet).
 #pragma once
 
 #include <Simbody.h>
@@ -17,7 +18,7 @@ class Model;
 
 namespace rtmsk::muscle::detail {
 
-enum class WrapType { Cylinder, Ellipsoid, Sphere, Unsupported };
+enum class WrapType { Cylinder, Ellipsoid, Sphere, Torus, CylinderObst, SphereObst, Unsupported };
 enum class WrapMethod { Hybrid, Midpoint, Axial };
 /// OpenSim's WrapObject::WrapAction values.
 enum WrapStatus { kNoWrap = 0, kInsideRadius = 1, kWrapped = 2, kMandatoryWrap = 3 };
@@ -31,9 +32,12 @@ struct WrapObjectSpec {
   bool active = true;
   int wrap_axis = 0;  ///< quadrant: axis and sign (0: all quadrants)
   int wrap_sign = 0;
-  double radius = 0;          ///< cylinder, sphere
-  double length = 0;          ///< cylinder
+  double radius = 0;          ///< cylinder, sphere, obstacles
+  double length = 0;          ///< cylinder, obstacles (unused by the obstacles' wrapping)
+  int wrap_direction = 1;     ///< WrapCylinderObst: +1 righthand (about +z), -1 lefthand
   SimTK::Vec3 dimensions{0};  ///< ellipsoid radii
+  double inner_radius = 0;    ///< torus: tube radius
+  double outer_radius = 0;    ///< torus: radius of the tube's centre circle (z = 0 plane)
 };
 
 /// Result of wrapping one segment, in the wrap-object frame: tangent points and the length of the
@@ -52,5 +56,24 @@ std::vector<WrapObjectSpec> readWrapObjects(const model::Model& model);
 /// skips the cylinder's tangency refinement when not visualizing). Returns a WrapStatus.
 int wrapLine(const WrapObjectSpec& w, WrapMethod method, bool single_wrap, const SimTK::Vec3& p1,
              const SimTK::Vec3& p2, WrapResult& out);
+
+/// WrapCylinder (axis z, centred at the origin, w.radius and w.length, quadrant of w).
+int wrapCylinder(const WrapObjectSpec& w, bool single_wrap, const SimTK::Vec3& p1,
+                 const SimTK::Vec3& p2, WrapResult& out);
+
+/// WrapTorus (wrap_torus.cpp): OpenSim's approximation by a local cylinder of the tube radius,
+/// placed tangent to the tube's centre circle where the segment passes nearest to it and wrapped
+/// on its side facing the torus axis (inside the hole). Returns kWrapped whenever that point is
+/// found (out.has_points false, r1/r2 NaN when the cylinder did not wrap), kNoWrap otherwise.
+int wrapTorus(const WrapObjectSpec& w, bool single_wrap, const SimTK::Vec3& p1,
+              const SimTK::Vec3& p2, WrapResult& out);
+
+/// WrapCylinderObst / WrapSphereObst (wrap_obst.cpp): obstacle wrapping at 0.8 x radius, on the
+/// wrap-direction side of the cylinder (about z) or in the plane through the sphere's centre and
+/// both points, released beyond 180 degrees. Return kWrapped, kNoWrap or kInsideRadius.
+int wrapCylinderObst(const WrapObjectSpec& w, const SimTK::Vec3& p1, const SimTK::Vec3& p2,
+                     WrapResult& out);
+int wrapSphereObst(const WrapObjectSpec& w, const SimTK::Vec3& p1, const SimTK::Vec3& p2,
+                   WrapResult& out);
 
 }  // namespace rtmsk::muscle::detail

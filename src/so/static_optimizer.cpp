@@ -2,12 +2,14 @@
 
 #include <Simbody.h>
 
+#include <algorithm>
 #include <cmath>
 #include <stdexcept>
 
 #include "actuator.h"
 #include "rtmsk/io/xml.h"
 #include "rtmsk/model/model.h"
+#include "rtmsk/muscle/constraint_projection.h"
 #include "rtmsk/muscle/moment_arm_library.h"
 #include "rtmsk/muscle/muscle_model.h"
 #include "rtmsk/muscle/path.h"
@@ -27,6 +29,18 @@ struct StaticOptimizer::Impl {
   bool needs_pose = true;   // exact paths or body-fixed actuators need a realized state
   std::vector<detail::ActuatorSpec> actuators;
   std::vector<int> constrained;
+  // ForceSet order of everything read: kind 0 muscle, 1 actuator (index into muscles/actuators),
+  // 2 a passive force inverse dynamics applies (name, type only).
+  struct Read {
+    int kind, index;
+    std::string name, type;
+  };
+  std::vector<Read> read_order;
+  std::vector<ForceColumn> columns;
+  // CoordinateCouplerConstraints: both sides of the matched system are premultiplied by N^T
+  // (independent rows), as forward dynamics with the constraints implies (see
+  // muscle/constraint_projection.h). Library arms are fitted projected already.
+  std::unique_ptr<muscle::CouplerProjection> projection;
 
   // Per-frame workspace (sized once).
   SimTK::State state;
@@ -34,6 +48,7 @@ struct StaticOptimizer::Impl {
   SimTK::Vector_<SimTK::SpatialVec> body_forces;
   SimTK::Vector mobility_forces;
   std::vector<double> column;  // generalized force per coordinate (model order)
+  std::vector<double> tau_projected;
   Eigen::MatrixXd A;
   Eigen::VectorXd b, lower, upper, x, unit_force;
   QpSolver qp;
@@ -58,10 +73,20 @@ struct StaticOptimizer::Impl {
         if (!m->properties().applies_force) continue;
         paths.push_back(muscle::GeometryPath::read(e, *model));
         for (const auto& w : paths.back().warnings()) warnings.push_back(w);
+        read_order.push_back({0, static_cast<int>(muscles.size()), m->name(), e.tag});
         muscles.push_back(std::move(m));
       } else if (detail::isActuatorClass(e.tag)) {
         detail::ActuatorSpec a;
-        if (detail::readActuator(e, defaults, *model, a)) actuators.push_back(std::move(a));
+        if (detail::readActuator(e, defaults, *model, a)) {
+          read_order.push_back({1, static_cast<int>(actuators.size()), a.name, e.tag});
+          actuators.push_back(std::move(a));
+        }
+      } else if (e.tag == "CoordinateLimitForce" || e.tag == "SpringGeneralizedForce") {
+        // Passive coordinate forces act in the inverse dynamics this matches (id::
+        // CoordinateForces), as in OpenSim's forward dynamics; they are output columns only.
+        const bool on = e.property("appliesForce") ? e.getBoolOr("appliesForce", true)
+                                                   : !e.getBoolOr("isDisabled", false);
+        if (on) read_order.push_back({2, -1, e.name(), e.tag});
       } else {
         warnings.push_back(e.where() + e.tag +
                            " is not modelled by static optimization here (its force is ignored)");
@@ -91,15 +116,64 @@ StaticOptimizer::StaticOptimizer(std::shared_ptr<const model::Model> model,
           copy.tag = "defaults";
           merged.children.push_back(std::move(copy));
         }
-      d.addForceSet(merged, true);
+      d.addForceSet(merged, d.options.use_model_force_set);
     }
   }
   for (const auto& f : d.options.force_set_files) {
     const io::XmlDocument doc = io::readXmlDocument(f);
-    d.addForceSet(doc.object(), true);
+    d.addForceSet(doc.object(), d.options.use_model_force_set);
+  }
+  if (!d.options.use_model_force_set) {
+    // OpenSim's CoordinateActuator::CreateForceSetOfCoordinateActuatorsForModel(s, model, 1,
+    // false): one per unconstrained coordinate in tree order, ahead of the kept actuators.
+    std::vector<detail::ActuatorSpec> generated;
+    for (int c : m.coordinatesInTreeOrder()) {
+      const auto& ci = m.coordinates()[c];
+      if (ci.locked || ci.prescribed || ci.constrained) continue;
+      detail::ActuatorSpec a;
+      a.name = ci.name + "_actuator";
+      a.type = "CoordinateActuator";
+      a.kind = detail::ActuatorKind::Coordinate;
+      a.coordinate = c;
+      a.optimal_force = 1;
+      generated.push_back(std::move(a));
+    }
+    const int ng = static_cast<int>(generated.size());
+    for (auto& r : d.read_order)
+      if (r.kind == 1) r.index += ng;
+    std::vector<Impl::Read> first;
+    for (int k = 0; k < ng; ++k) first.push_back({1, k, generated[k].name, "CoordinateActuator"});
+    d.read_order.insert(d.read_order.begin(), first.begin(), first.end());
+    d.actuators.insert(d.actuators.begin(), std::make_move_iterator(generated.begin()),
+                       std::make_move_iterator(generated.end()));
   }
   for (const auto& mu : d.muscles) d.names.push_back(mu->name());
   for (const auto& a : d.actuators) d.names.push_back(a.name);
+  // Output columns in ForceSet order. A name already used (e.g. a force_set_file repeating the
+  // model's reserves) is renamed <name>_0, _1, ... with a warning, as OpenSim 4's Component does.
+  {
+    std::vector<std::string> used;
+    const int nm = static_cast<int>(d.muscles.size());
+    for (const auto& r : d.read_order) {
+      std::string unique = r.name;
+      for (int count = 0; std::find(used.begin(), used.end(), unique) != used.end();)
+        unique = r.name + "_" + std::to_string(count++);
+      if (unique != r.name)
+        d.warnings.push_back("duplicate force name '" + r.name + "' renamed '" + unique +
+                             "' (as OpenSim does)");
+      used.push_back(unique);
+      ForceColumn c;
+      c.name = unique;
+      c.type = r.type;
+      if (r.kind == 0) c.solved = r.index;
+      if (r.kind == 1) c.solved = nm + r.index;
+      if (c.solved >= 0) {
+        d.names[c.solved] = unique;
+        if (r.kind == 1) d.actuators[r.index].name = unique;
+      }
+      d.columns.push_back(std::move(c));
+    }
+  }
 
   if (d.options.moment_arm_library) {
     for (const auto& mu : d.muscles) {
@@ -137,6 +211,9 @@ StaticOptimizer::StaticOptimizer(std::shared_ptr<const model::Model> model,
   d.body_forces.resize(m.matter().getNumBodies());
   d.mobility_forces.resize(m.matter().getNumMobilities());
   d.column.assign(coords.size(), 0.0);
+  d.tau_projected.assign(coords.size(), 0.0);
+  d.projection = std::make_unique<muscle::CouplerProjection>(m);
+  if (d.projection->empty()) d.projection.reset();
   d.A = Eigen::MatrixXd::Zero(rows, n);
   d.b = Eigen::VectorXd::Zero(rows);
   d.lower.resize(n);
@@ -167,6 +244,7 @@ StaticOptimizer::StaticOptimizer(StaticOptimizer&&) noexcept = default;
 StaticOptimizer& StaticOptimizer::operator=(StaticOptimizer&&) noexcept = default;
 
 const std::vector<std::string>& StaticOptimizer::names() const { return impl_->names; }
+const std::vector<ForceColumn>& StaticOptimizer::forceColumns() const { return impl_->columns; }
 int StaticOptimizer::muscleCount() const { return static_cast<int>(impl_->muscles.size()); }
 int StaticOptimizer::actuatorCount() const { return static_cast<int>(impl_->actuators.size()); }
 const std::vector<int>& StaticOptimizer::constrainedCoordinates() const {
@@ -218,6 +296,7 @@ SolveReport StaticOptimizer::solve(const std::vector<double>& q, const std::vect
     }
   }
 
+  if (d.projection) d.projection->update(q.data());
   const int nm = static_cast<int>(d.muscles.size());
   int invalid = 0;
   double* r = d.column.data();
@@ -251,6 +330,7 @@ SolveReport StaticOptimizer::solve(const std::vector<double>& q, const std::vect
         f = 0;
         ++invalid;
       }
+      if (d.projection) d.projection->projectGeneralizedForces(r);
       for (size_t i = 0; i < d.constrained.size(); ++i) d.A(i, j) = r[d.constrained[i]] * f;
     }
     d.unit_force[j] = f;
@@ -258,9 +338,16 @@ SolveReport StaticOptimizer::solve(const std::vector<double>& q, const std::vect
   for (int k = 0; k < static_cast<int>(d.actuators.size()); ++k) {
     detail::unitGeneralizedForce(d.actuators[k], m, d.state, d.body_forces, d.mobility_forces, r);
     d.unit_force[nm + k] = d.actuators[k].optimal_force;
+    if (d.projection) d.projection->projectGeneralizedForces(r);
     for (size_t i = 0; i < d.constrained.size(); ++i) d.A(i, nm + k) = r[d.constrained[i]];
   }
-  for (size_t i = 0; i < d.constrained.size(); ++i) d.b[i] = tau[d.constrained[i]];
+  const double* t = tau.data();
+  if (d.projection) {
+    std::copy(tau.begin(), tau.end(), d.tau_projected.begin());
+    d.projection->projectGeneralizedForces(d.tau_projected.data());
+    t = d.tau_projected.data();
+  }
+  for (size_t i = 0; i < d.constrained.size(); ++i) d.b[i] = t[d.constrained[i]];
 
   SolveReport rep = d.use_qp ? d.qp.solve(d.A, d.b, d.lower, d.upper, d.x)
                              : d.ipopt.solve(d.A, d.b, d.lower, d.upper, d.x);

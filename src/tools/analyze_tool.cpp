@@ -3,7 +3,11 @@
 // low-pass filtered) converted to radians, speeds from quintic GCV splines of the coordinates;
 // StaticOptimization's accelerations are the derivatives of quintic GCV splines of those speeds
 // (its states spline set). Analyses record at the first row, at every row index that is a
-// multiple of step_interval, and at the last row of their time window.
+// multiple of step_interval, and at the last row of their time window. Under
+// CoordinateCouplerConstraints the dependent coordinates' values, speeds and accelerations are
+// the ones the couplers imply (a file lacking them, or splined slightly off, still gives
+// kinematics that satisfy the constraints), and MuscleAnalysis moment arms are OpenSim's
+// MomentArmSolver ones (muscle::CouplerProjection).
 #include <algorithm>
 #include <cmath>
 #include <filesystem>
@@ -21,6 +25,7 @@
 #include "rtmsk/io/table.h"
 #include "rtmsk/io/xml.h"
 #include "rtmsk/model/model.h"
+#include "rtmsk/muscle/constraint_projection.h"
 #include "rtmsk/muscle/muscle_model.h"
 #include "rtmsk/muscle/path.h"
 #include "rtmsk/so/static_optimizer.h"
@@ -108,6 +113,15 @@ Kinematics prepareKinematics(const io::XmlDocument& setup, const io::XmlElement&
   }
   if (!columns.missing.empty())
     log << "AnalyzeTool: coordinates file lacks " << columns.missing << "; default values used\n";
+  const muscle::CouplerProjection couplers(model);
+  if (!couplers.empty()) {
+    SimTK::State s = model.defaultState();
+    for (size_t r = 0; r < rows; ++r) {
+      model.setQ(s, kin.q[r]);
+      kin.q[r] = model.getQ(s);
+      couplers.completeDependentMotion(kin.q[r].data(), kin.qd[r].data(), kin.qdd[r].data());
+    }
+  }
   return kin;
 }
 
@@ -158,16 +172,19 @@ void runMuscleAnalysis(const io::XmlElement& a, const Model& model, const Kinema
 
   SimTK::State s = model.defaultState();
   muscle::PathWorkspace ws(model);
+  muscle::CouplerProjection couplers(model);
   std::vector<double> r(model.coordinates().size()), row(names.size());
   std::vector<std::vector<double>> arm_rows(coords.size(), std::vector<double>(names.size()));
   for (size_t ri : recordRows(kin.time, t0, t1, a.getIntOr("step_interval", 1))) {
     model.setQ(s, kin.q[ri]);
     model.setU(s, kin.qd[ri]);
     model.system().realize(s, SimTK::Stage::Velocity);
+    couplers.update(kin.q[ri].data());
     for (size_t m = 0; m < paths.size(); ++m) {
       row[m] = paths[m].length(s);
       if (coords.empty()) continue;
       paths[m].momentArms(s, ws, r.data());
+      couplers.projectMomentArms(r.data());
       for (size_t i = 0; i < coords.size(); ++i) arm_rows[i][m] = r[coords[i]];
     }
     length.appendRow(kin.time[ri], row);
@@ -186,8 +203,7 @@ void runStaticOptimization(const io::XmlDocument& setup, const io::XmlElement& t
   so.activation_exponent = a.getDoubleOr("activation_exponent", 2.0);
   so.use_muscle_physiology = a.getBoolOr("use_muscle_physiology", true);
   so.replace_force_set = tool.getBoolOr("replace_force_set", false);
-  if (!a.getBoolOr("use_model_force_set", true))
-    a.fail("use_model_force_set false (SO with generated coordinate actuators) is not supported");
+  so.use_model_force_set = a.getBoolOr("use_model_force_set", true);
   for (const auto& f : tool.getStrings("force_set_files")) {
     const std::string p = setup.resolve(f);
     if (!std::filesystem::exists(p)) tool.fail("force_set_files: '" + p + "' does not exist");
@@ -198,10 +214,15 @@ void runStaticOptimization(const io::XmlDocument& setup, const io::XmlElement& t
 
   const std::unique_ptr<detail::LoadSignals> loads = detail::readSetupLoads(setup, *model, log);
 
+  // Columns in OpenSim's order: actuators (muscles included) as the ForceSet lists them; the
+  // force file also has the passive coordinate forces (a CoordinateLimitForce adds its
+  // PotentialEnergy) and then the external loads.
+  const auto& columns = solver.forceColumns();
   io::Table act, force;
   act.name = "Static Optimization";
   act.header_text = {"This file contains static optimization results.", ""};
-  act.labels = solver.names();
+  for (const auto& c : columns)
+    if (c.solved >= 0) act.labels.push_back(c.name);
   force.name = "ModelForces";
   force.header_text = {"",
                        "This file contains the forces exerted on a model during a simulation.",
@@ -213,17 +234,29 @@ void runStaticOptimization(const io::XmlDocument& setup, const io::XmlElement& t
                        "If the header above contains a line with 'inDegrees', this indicates "
                        "whether rotational values are in degrees (yes) or radians (no).",
                        ""};
-  force.labels = solver.names();
+  for (const auto& c : columns) {
+    force.labels.push_back(c.name);
+    if (c.type == "CoordinateLimitForce") force.labels.push_back("PotentialEnergy");
+  }
   if (loads)
     for (size_t k = 0; k < loads->size(); ++k)
       for (const auto& l : loads->labels(k)) force.labels.push_back(l);
 
   id::InverseDynamics id(model);
+  if (so.replace_force_set) {  // the model's own passive forces are gone too
+    std::vector<std::string> names;
+    for (const auto& f : id.coordinateForces().forces()) names.push_back(f.name);
+    id.excludeForces(names);
+  }
+  for (const auto& c : columns)
+    if (c.solved < 0 && !id.coordinateForces().find(c.name))
+      log << "warning: " << c.type << " '" << c.name
+          << "' from a force_set_file is not applied (only the model's own are)\n";
   SimTK::State s = model->defaultState();
   std::vector<id::ExternalWrench> wrenches;
   std::vector<double> tau(model->coordinates().size());
   auto frame = solver.makeFrame();
-  std::vector<double> arow(solver.names().size()), frow(force.labels.size());
+  std::vector<double> arow(act.labels.size()), frow(force.labels.size());
   int infeasible = 0, frames = 0;
   for (size_t ri : recordRows(kin.time, t0, t1, a.getIntOr("step_interval", 1))) {
     const double t = kin.time[ri];
@@ -244,13 +277,21 @@ void runStaticOptimization(const io::XmlDocument& setup, const io::XmlElement& t
       log << "StaticOptimization: time " << t << ": constraints not met (residual " << rep.residual
           << ")\n";
     }
-    for (size_t j = 0; j < arow.size(); ++j) {
-      arow[j] = frame.activations[j];
-      frow[j] = frame.forces[j];
+    size_t ja = 0, c = 0;
+    for (const auto& col : columns) {
+      if (col.solved >= 0) {
+        arow[ja++] = frame.activations[col.solved];
+        frow[c++] = frame.forces[col.solved];
+        continue;
+      }
+      const id::CoordinateForces::Force* pf = id.coordinateForces().find(col.name);
+      const double q = pf ? kin.q[ri][pf->coordinate] : 0, qd = pf ? kin.qd[ri][pf->coordinate] : 0;
+      frow[c++] = pf ? id::CoordinateForces::generalizedForce(*pf, q, qd) : 0.0;
+      if (col.type == "CoordinateLimitForce")
+        frow[c++] = pf ? id::CoordinateForces::potentialEnergy(*pf, q) : 0.0;
     }
     // ExternalForce record values: force and torque in ground, the point in the body the force
     // is applied to (as OpenSim's force storage lists them).
-    size_t c = arow.size();
     if (loads) {
       model->setQ(s, kin.q[ri]);
       model->system().realize(s, SimTK::Stage::Position);

@@ -8,6 +8,7 @@
 // time; the achieved errors are printed per file (worst column) with max abs errors.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
@@ -272,6 +273,137 @@ TEST(AnalyzeTool, StaticOptimizationArm26TutorialMatchesOpenSim) {
             (what + " force (N)").c_str());
     fs::remove_all(dir);
   }
+}
+
+// use_model_force_set false (OpenSim 4's StaticOptimization): the muscles are replaced by
+// generated "<coordinate>_actuator" CoordinateActuators (optimal force 1), the force_set_files'
+// actuators follow. The activation file then has exactly those columns, and per coordinate the
+// actuators' forces add up to the inverse-dynamics torque: checked against OpenSim's own ID
+// output for the same kinematics and 6 Hz filter (std_arm26_InverseDynamics.sto, its 1e-2 RMS).
+// Writes `xml` as dir/setup.xml and runs it with its outputs in dir/out (o.output_dir).
+bool runStaged(const std::string& dir, const std::string& xml, ToolOptions& o) {
+  std::ofstream(dir + "/setup.xml") << xml;
+  o.output_dir = dir + "/out";
+  std::ostringstream log;
+  o.log = &log;
+  const int rc = runTool(dir + "/setup.xml", o);
+  EXPECT_EQ(rc, 0) << log.str();
+  o.log = nullptr;
+  return rc == 0;
+}
+
+TEST(AnalyzeTool, StaticOptimizationWithoutModelForceSetUsesCoordinateActuators) {
+  const std::string res = io::dataFile("opensim-core/Applications/Analyze/tests/resources");
+  const io::Table id_ref = io::readStorage(
+      io::dataFile("opensim-core/Applications/ID/tests/resources/std_arm26_InverseDynamics.sto"));
+  const std::string dir = tempDir("so_arm26_no_model_forces");
+  {
+    std::ofstream f(dir + "/reserves.xml");
+    f << "<OpenSimDocument Version=\"30000\"><ForceSet name=\"reserves\"><objects>\n";
+    for (const char* c : {"r_shoulder_elev", "r_elbow_flex"})
+      f << "<CoordinateActuator name=\"" << c << "_reserve\"><coordinate>" << c
+        << "</coordinate><optimal_force>2</optimal_force></CoordinateActuator>\n";
+    f << "</objects></ForceSet></OpenSimDocument>\n";
+  }
+  std::string xml = readText(res + "/arm26_Setup_StaticOptimization.xml");
+  replaceAll(xml, "arm26_InverseKinematics.mot", res + "/arm26_InverseKinematics.mot");
+  replaceAll(xml, "<model_file> arm26.osim </model_file>",
+             "<model_file> " + res + "/arm26.osim </model_file>");
+  replaceAll(xml, "<force_set_files> </force_set_files>",
+             "<force_set_files> reserves.xml </force_set_files>");
+  ASSERT_NE(xml.find("<use_model_force_set> true"), std::string::npos);
+  replaceAll(xml, "<use_model_force_set> true", "<use_model_force_set> false");
+  ToolOptions o;
+  ASSERT_TRUE(runStaged(dir, xml, o));
+  const io::Table act = io::readStorage(o.output_dir + "/arm26_StaticOptimization_activation.sto");
+  const io::Table force = io::readStorage(o.output_dir + "/arm26_StaticOptimization_force.sto");
+  const std::vector<std::string> expected = {"r_shoulder_elev_actuator", "r_elbow_flex_actuator",
+                                             "r_shoulder_elev_reserve", "r_elbow_flex_reserve"};
+  EXPECT_EQ(act.labels, expected);
+  EXPECT_EQ(force.labels, expected);
+  ASSERT_GT(force.rows(), 50u);
+  const char* coords[2] = {"r_shoulder_elev", "r_elbow_flex"};
+  for (int c = 0; c < 2; ++c) {
+    const int ref_col = id_ref.find(std::string(coords[c]) + "_moment");
+    ASSERT_GE(ref_col, 0);
+    double sq = 0, mx = 0, split = 0;
+    for (size_t r = 0; r < force.rows(); ++r) {
+      size_t best = 0;
+      for (size_t k = 0; k < id_ref.rows(); ++k)
+        if (std::fabs(id_ref.time[k] - force.time[r]) <
+            std::fabs(id_ref.time[best] - force.time[r]))
+          best = k;
+      ASSERT_LT(std::fabs(id_ref.time[best] - force.time[r]), 1e-6);
+      const double total = force.at(r, c) + force.at(r, c + 2);
+      const double d = total - id_ref.at(best, ref_col);
+      sq += d * d;
+      mx = std::max(mx, std::fabs(d));
+      // The optimum of x_g^2 + x_r^2 with x_g + 2 x_r = tau puts 1/5 on the generated actuator.
+      split = std::max(split, std::fabs(force.at(r, c) - total / 5));
+    }
+    const double rms = std::sqrt(sq / force.rows());
+    std::printf(
+        "arm26 SO without model forces, %-15s actuators vs OpenSim ID: RMS %.3g N m, max %.3g N m;"
+        " generated-actuator share off by %.2g N m\n",
+        coords[c], rms, mx, split);
+    EXPECT_LT(rms, 1e-2) << coords[c];
+    EXPECT_LT(split, 1e-6) << coords[c];
+  }
+  fs::remove_all(dir);
+}
+
+// OpenSim's testModelWithPassiveForces setup (its reference output is not in the data): the
+// model's CoordinateLimitForce acts in the dynamics SO matches and is a force-file column with
+// its PotentialEnergy; the force_set_file repeats the model's ten actuators, which OpenSim 4
+// renames <name>_0; the kinematics file's doubled last row is read once.
+TEST(AnalyzeTool, StaticOptimizationWithAnkleLimitSpring) {
+  const std::string res = io::dataFile("opensim-core/Applications/Analyze/tests/resources");
+  const std::string dir = tempDir("so_spring");
+  std::string xml = readText(res + "/staticoptimization_spring_Setup.xml");
+  for (const char* f : {"subject01_adjusted_spring.osim", "gait10dof_Actuators_weak.xml",
+                        "externalForces.xml", "walk_subject01_Kinematics_q.sto"})
+    replaceAll(xml, std::string(">") + f + "<", ">" + res + "/" + f + "<");
+  replaceAll(xml, "> gait10dof_Actuators_weak.xml<", ">" + res + "/gait10dof_Actuators_weak.xml<");
+  ToolOptions o;
+  ASSERT_TRUE(runStaged(dir, xml, o));
+  const io::Table act = io::readStorage(
+      o.output_dir + "/walk_subject01_ankle_spring_StaticOptimization_activation.sto");
+  const io::Table force =
+      io::readStorage(o.output_dir + "/walk_subject01_ankle_spring_StaticOptimization_force.sto");
+  ASSERT_EQ(act.columns(), 18u + 10u + 10u);
+  EXPECT_EQ(act.labels[18], "FX");
+  EXPECT_EQ(act.labels[28], "FX_0");
+  EXPECT_EQ(act.labels[37], "lumbar_extension_reserve_0");
+  ASSERT_GE(force.columns(), 20u);
+  EXPECT_EQ(force.labels[18], "AnkleLimitSpringDamper");
+  EXPECT_EQ(force.labels[19], "PotentialEnergy");
+  EXPECT_EQ(force.labels[20], "FX");
+  // The limit force from its definition in the .osim (30 N m/deg beyond 5 deg, 2 deg quintic
+  // transition, 0.01 N m per deg/s damping) at the file's ankle angle; speed by central
+  // differences of the file (the tool's spline derivative differs by far less than 1 deg/s).
+  const io::Table kin = io::readStorage(res + "/walk_subject01_Kinematics_q.sto");
+  const size_t ankle = kin.require("ankle_angle_r");
+  auto stepUp = [](double t) {
+    t = std::clamp(t, 0.0, 1.0);
+    return t * t * t * (10 - 15 * t + 6 * t * t);
+  };
+  double worst = 0, largest = 0;
+  for (size_t r = 0; r < force.rows(); ++r) {
+    size_t k = 1;
+    while (k + 2 < kin.rows() && kin.time[k] < force.time[r] - 1e-9) ++k;
+    const double q = kin.at(k, ankle);  // degrees
+    const double qd =
+        (kin.at(k + 1, ankle) - kin.at(k - 1, ankle)) / (kin.time[k + 1] - kin.time[k - 1]);
+    const double up = stepUp((q - 5.0) / 2.0);
+    const double expected = -30.0 * up * (q - 5.0) - 0.01 * up * qd;
+    worst = std::max(worst, std::fabs(force.at(r, 18) - expected));
+    largest = std::max(largest, std::fabs(expected));
+  }
+  std::printf("ankle limit spring: largest %.1f N m, max |rtmsk - definition| %.3g N m\n", largest,
+              worst);
+  EXPECT_GT(largest, 100.0);  // the trial pushes the ankle 7 deg past the limit
+  EXPECT_LT(worst, 0.05 * largest);
+  fs::remove_all(dir);
 }
 
 }  // namespace

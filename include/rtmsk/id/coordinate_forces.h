@@ -37,6 +37,11 @@ class CoordinateForces {
 
   /// Generalized force of one force at (q, qd) of its coordinate.
   static double generalizedForce(const Force& f, double q, double qd);
+  /// Potential energy stored in the force's spring (OpenSim's computePotentialEnergy; a
+  /// CoordinateLimitForce's force file column "PotentialEnergy").
+  static double potentialEnergy(const Force& f, double q);
+  /// The force named `name`, or null.
+  const Force* find(const std::string& name) const;
   /// Adds every force's generalized force into out[coordinate]; q, qd in coordinate order.
   void add(const double* q, const double* qd, double* out) const;
 

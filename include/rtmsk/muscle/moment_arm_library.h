@@ -2,7 +2,10 @@
 // coordinates it spans (within their ranges); moment arms are its exact derivatives r = -dL/dq.
 // Built by `rtmsk_moment_arms MODEL.osim -o FILE` from the exact paths, stored as a text data file
 // (coefficients, no generated code) and loaded at run time. Evaluation is allocation-free and
-// thread-safe.
+// thread-safe. Under CoordinateCouplerConstraints the lengths are fitted after Model::setQ and the
+// arms about independent coordinates include the coupler (CouplerProjection, OpenSim's
+// MomentArmSolver): a library's arms are already the projected ones; dependent coordinates are
+// never spanned.
 #pragma once
 
 #include <functional>

@@ -1,18 +1,20 @@
 // A muscle's GeometryPath: PathPoint, ConditionalPathPoint (active while its coordinate is in
 // range), MovingPathPoint (location functions of coordinates) and the PathWrapSet over the
 // model's wrap objects (WrapCylinder, WrapEllipsoid with the hybrid / midpoint / axial methods,
-// WrapSphere; quadrant, range, active flag), wrapped as OpenSim's GeometryPath::applyWrapObjects
-// does. Gives the musculotendon length, lengthening speed and moment arms about every coordinate.
+// WrapSphere, WrapTorus, WrapCylinderObst, WrapSphereObst; quadrant, range, active flag), wrapped
+// as OpenSim's GeometryPath::applyWrapObjects does (WrapDoubleCylinderObst is not applied: see
+// warnings()). Gives the musculotendon length, lengthening speed and moment arms about every
+// coordinate.
 // The moment arm is computed as OpenSim's MomentArmSolver does: the generalized force of a unit
 // tension along the current path, whose wrap tangent points are points fixed to the wrap body
 // (body forces mapped through J^T, plus the moving-point terms); r = -dL/dq.
 #pragma once
 
+#include <SimTKcommon/SmallMatrix.h>
+
 #include <memory>
 #include <string>
 #include <vector>
-
-#include <SimTKcommon/SmallMatrix.h>
 
 #include "rtmsk/io/xml.h"
 
@@ -80,7 +82,8 @@ class GeometryPath {
 
   /// True when the path has PathWraps that are applied.
   bool hasWrapping() const { return has_wrapping_; }
-  /// Wrap objects this path names but does not apply (e.g. WrapTorus), one message each.
+  /// Wrap objects this path names but does not apply (WrapDoubleCylinderObst or an unknown
+  /// class), one message each.
   const std::vector<std::string>& warnings() const { return warnings_; }
   int pointCount() const;
   /// Coordinates whose value changes this path's geometry relative to its bodies (conditional

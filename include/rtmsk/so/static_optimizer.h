@@ -6,7 +6,13 @@
 //   minimize sum_j |x_j|^p  s.t.  sum_j x_j F_j(q, qd) = tau (independent coordinates),
 //   min_control_j <= x_j <= max_control_j,
 // which, with every coordinate independent, is OpenSim's acceleration constraint premultiplied
-// by the mass matrix. Muscle passive forces are not applied (OpenSim overrides muscle forces).
+// by the mass matrix. Under CoordinateCouplerConstraints OpenSim matches the accelerations of the
+// unconstrained coordinates with forward dynamics that includes the constraints; equivalently
+// (u = N v) N^T tau = N^T sum_j x_j F_j on the independent coordinates, which is what is solved:
+// tau, the muscles' exact-path arms and the actuators' generalized forces are all projected by
+// muscle::CouplerProjection (library arms are fitted projected). Locked, prescribed and dependent
+// coordinates are not rows. Muscle passive forces are not applied (OpenSim overrides muscle
+// forces).
 //
 // Real-time use: construct once per worker (the model is shared read-only), then solve() per
 // frame: no throw, no heap allocation after construction for p = 2 (dense QP); other p use Ipopt
@@ -40,6 +46,11 @@ struct StaticOptimizerOptions {
   std::vector<std::string> force_set_files;
   /// Drop the model's own ForceSet (muscles included) and use only force_set_files.
   bool replace_force_set = false;
+  /// StaticOptimization's use_model_force_set. False does what OpenSim 4 does: the muscles are
+  /// removed and a CoordinateActuator "<coordinate>_actuator" (optimal_force 1, unbounded
+  /// controls) is generated for every coordinate that is not locked, prescribed or dependent, in
+  /// multibody-tree order; the model's and force_set_files' other actuators follow them.
+  bool use_model_force_set = true;
   /// Read every muscle of the model as this OpenSim class (e.g. "Millard2012EquilibriumMuscle"),
   /// as OpenSim's SO test does; empty keeps the file's classes.
   std::string muscle_class;
@@ -61,6 +72,16 @@ struct StaticOptimizationFrame {
   int invalid_muscles = 0;
 };
 
+/// One column of OpenSim's static-optimization outputs, in the order OpenSim lists forces (the
+/// model's ForceSet, then each force_set_file; with use_model_force_set false the generated
+/// coordinate actuators first): a solved muscle or actuator, or a passive coordinate force that
+/// inverse dynamics applies (CoordinateLimitForce, SpringGeneralizedForce; force file only).
+struct ForceColumn {
+  int solved = -1;   ///< index into names() / the frame's activations and forces; -1: passive
+  std::string name;  ///< unique: a repeated name is renamed <name>_0, _1, ... as OpenSim 4 does
+  std::string type;  ///< OpenSim class
+};
+
 class StaticOptimizer {
  public:
   /// Reads muscles and actuators. Throws std::runtime_error / io::XmlError (file:line) for bad
@@ -70,8 +91,10 @@ class StaticOptimizer {
   StaticOptimizer(StaticOptimizer&&) noexcept;
   StaticOptimizer& operator=(StaticOptimizer&&) noexcept;
 
-  /// Muscles then actuators, in ForceSet order (model, then each force_set_file).
+  /// Muscles then actuators, each in ForceSet order (model, then each force_set_file).
   const std::vector<std::string>& names() const;
+  /// Every output column in OpenSim's order (see ForceColumn).
+  const std::vector<ForceColumn>& forceColumns() const;
   int muscleCount() const;
   int actuatorCount() const;  ///< reserve/residual actuators (not muscles)
   /// Indices (model order) of the coordinates whose generalized forces are matched.
@@ -83,8 +106,9 @@ class StaticOptimizer {
   StaticOptimizationFrame makeFrame() const;
 
   /// q, qd (rad, rad/s, m, m/s) and tau (generalized forces from inverse dynamics, N m / N) in
-  /// model coordinate order. Rejected on wrong sizes or non-finite input (out unchanged except
-  /// report). Never throws.
+  /// model coordinate order; with couplers, q/qd (and the accelerations behind tau) must satisfy
+  /// them (muscle::CouplerProjection::completeDependentMotion). Rejected on wrong sizes or
+  /// non-finite input (out unchanged except report). Never throws.
   SolveReport solve(const std::vector<double>& q, const std::vector<double>& qd,
                     const std::vector<double>& tau, StaticOptimizationFrame& out);
   void resetWarmStart();
