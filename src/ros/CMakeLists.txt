@@ -120,6 +120,12 @@ if(CATKIN_ENABLE_TESTING)
     rtmsk_ros_test_target(test_apriltag_tracker)
     add_dependencies(test_apriltag_tracker apriltag_tracker)
   endif()
+  if(model_visualizer IN_LIST RTMSK_NODES)
+    add_rostest_gtest(test_model_visualizer ${_rt}/model_visualizer.test
+                      ${_rt}/test_model_visualizer.cpp)
+    rtmsk_ros_test_target(test_model_visualizer)
+    add_dependencies(test_model_visualizer model_visualizer)
+  endif()
   # The processing chain (launch/pipeline.launch) and bad input to its nodes.
   if(ik_node IN_LIST RTMSK_NODES AND id_node IN_LIST RTMSK_NODES)
     add_rostest_gtest(test_pipeline_bad_input ${_rt}/pipeline_bad_input.test
