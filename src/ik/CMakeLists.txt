@@ -29,6 +29,7 @@ rtmsk_add_library(ik_tools
     ${RTMSK_ROOT}/src/tools/imu_placer_tool.cpp
     ${RTMSK_ROOT}/src/tools/imu_ik_tool.cpp
     ${RTMSK_ROOT}/src/tools/marker_ik_tool.cpp
+    ${RTMSK_ROOT}/src/tools/progress.cpp  # shared with rtmsk_tools, which links this library
   DEPS rtmsk_ik rtmsk_filter)
 rtmsk_add_gtest(test_ik_tools
   SOURCES ${RTMSK_ROOT}/test/ik/test_ik_tools.cpp

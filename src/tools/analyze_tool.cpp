@@ -20,6 +20,7 @@
 
 #include "coordinate_columns.h"
 #include "load_signals.h"
+#include "progress.h"
 #include "rtmsk/filter/offline.h"
 #include "rtmsk/id/inverse_dynamics.h"
 #include "rtmsk/io/table.h"
@@ -175,7 +176,10 @@ void runMuscleAnalysis(const io::XmlElement& a, const Model& model, const Kinema
   muscle::CouplerProjection couplers(model);
   std::vector<double> r(model.coordinates().size()), row(names.size());
   std::vector<std::vector<double>> arm_rows(coords.size(), std::vector<double>(names.size()));
-  for (size_t ri : recordRows(kin.time, t0, t1, a.getIntOr("step_interval", 1))) {
+  const std::vector<size_t> record = recordRows(kin.time, t0, t1, a.getIntOr("step_interval", 1));
+  detail::Progress progress(log, "MuscleAnalysis", record.size());
+  for (size_t ri : record) {
+    progress.step();
     model.setQ(s, kin.q[ri]);
     model.setU(s, kin.qd[ri]);
     model.system().realize(s, SimTK::Stage::Velocity);
@@ -190,6 +194,7 @@ void runMuscleAnalysis(const io::XmlElement& a, const Model& model, const Kinema
     length.appendRow(kin.time[ri], row);
     for (size_t i = 0; i < coords.size(); ++i) arms[i].appendRow(kin.time[ri], arm_rows[i]);
   }
+  progress.finish();
   write(prefix + "_" + a.name() + "_Length.sto", length, precision, log);
   for (size_t i = 0; i < coords.size(); ++i)
     write(prefix + "_" + a.name() + "_" + arms[i].name + ".sto", arms[i], precision, log);
@@ -258,7 +263,10 @@ void runStaticOptimization(const io::XmlDocument& setup, const io::XmlElement& t
   auto frame = solver.makeFrame();
   std::vector<double> arow(act.labels.size()), frow(force.labels.size());
   int infeasible = 0, frames = 0;
-  for (size_t ri : recordRows(kin.time, t0, t1, a.getIntOr("step_interval", 1))) {
+  const std::vector<size_t> record = recordRows(kin.time, t0, t1, a.getIntOr("step_interval", 1));
+  detail::Progress progress(log, "StaticOptimization", record.size());
+  for (size_t ri : record) {
+    progress.step();
     const double t = kin.time[ri];
     if (loads) {
       model->setQ(s, kin.q[ri]);
@@ -304,6 +312,7 @@ void runStaticOptimization(const io::XmlDocument& setup, const io::XmlElement& t
     act.appendRow(t, arow);
     force.appendRow(t, frow);
   }
+  progress.finish();
   log << "StaticOptimization: " << frames << " frames, " << infeasible << " infeasible\n";
   write(prefix + "_" + a.name() + "_activation.sto", act, precision, log);
   write(prefix + "_" + a.name() + "_force.sto", force, precision, log);

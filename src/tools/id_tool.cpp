@@ -12,6 +12,7 @@
 
 #include "coordinate_columns.h"
 #include "load_signals.h"
+#include "progress.h"
 #include "rtmsk/filter/offline.h"
 #include "rtmsk/id/inverse_dynamics.h"
 #include "rtmsk/io/table.h"
@@ -134,7 +135,9 @@ int runInverseDynamicsTool(const io::XmlDocument& setup, const ToolOptions& opti
                                               ? "_moment"
                                               : "_force"));
   std::vector<double> row(n);
+  detail::Progress progress(log, "InverseDynamicsTool", last - first + 1);
   for (size_t r = first; r <= last; ++r) {
+    progress.step();
     const double t = coords.time[r];
     for (size_t k = 0; k < n; ++k) {
       if (!columns.has(k)) {
@@ -158,6 +161,7 @@ int runInverseDynamicsTool(const io::XmlDocument& setup, const ToolOptions& opti
     for (size_t c = 0; c < n; ++c) row[c] = tau[order[c]];
     out.appendRow(t, row);
   }
+  progress.finish();
   const std::string path = outputPath(setup, options);
   io::writeStorage(path, out);
   log << "InverseDynamicsTool: " << out.rows() << " time frames written to " << path << "\n";

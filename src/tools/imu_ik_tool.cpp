@@ -6,6 +6,7 @@
 #include <stdexcept>
 
 #include "ik_tool_common.h"
+#include "progress.h"
 #include "rtmsk/ik/ik_solver.h"
 #include "rtmsk/ik/rotations.h"
 #include "rtmsk/io/table.h"
@@ -84,7 +85,9 @@ IkToolResult runImuInverseKinematics(const io::XmlDocument& setup, const IkToolO
   int rejected = 0, degraded = 0;
   const int stride = std::max(1, options.frame_stride);
   int kept = 0;
+  detail::Progress progress(log, "IMUInverseKinematicsTool", table.rows());
   for (size_t r = 0; r < table.rows(); ++r) {
+    progress.step();
     const double t = table.time[r];
     if (t < range[0] || t > range[1]) continue;
     if (kept++ % stride) continue;
@@ -109,6 +112,7 @@ IkToolResult runImuInverseKinematics(const io::XmlDocument& setup, const IkToolO
     for (size_t i = 0; i < names.size(); ++i) e[i] = solver.orientationError(static_cast<int>(i));
     errors.appendRow(t, e);
   }
+  progress.finish();
   (void)nc;
   if (motion.rows() == 0) {
     throw std::runtime_error("IMU IK: no rows of " + orient_file + " in time_range");

@@ -8,6 +8,7 @@
 #include <stdexcept>
 
 #include "ik_tool_common.h"
+#include "progress.h"
 #include "rtmsk/filter/offline.h"
 #include "rtmsk/ik/ik_solver.h"
 #include "rtmsk/io/table.h"
@@ -148,7 +149,9 @@ IkToolResult runMarkerInverseKinematics(const io::XmlDocument& setup,
   errors.labels = {"total_squared_error", "marker_error_RMS", "marker_error_max"};
   const int stride = std::max(1, options.frame_stride);
   int kept = 0, rejected = 0;
+  detail::Progress progress(log, "InverseKinematicsTool", trc.rows());
   for (size_t r = 0; r < trc.rows(); ++r) {
+    progress.step();
     const double t = trc.time[r];
     // OpenSim's IK includes frames within [start, end] up to round-off.
     if (t < range[0] - 1e-9 || t > range[1] + 1e-9) continue;
@@ -186,6 +189,7 @@ IkToolResult runMarkerInverseKinematics(const io::XmlDocument& setup,
       locations.appendRow(t, loc_row);
     }
   }
+  progress.finish();
   if (motion.rows() == 0) throw std::runtime_error("InverseKinematicsTool: no frame in time_range");
   log << "InverseKinematicsTool: " << motion.rows() << " frames, " << names.size() << " markers, "
       << solver.coordinateGoals().size() << " coordinate tasks, " << rejected << " rejected\n";
