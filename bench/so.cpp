@@ -27,6 +27,7 @@
 #include "rtmsk/so/qp_solver.h"
 #include "rtmsk/so/static_optimizer.h"
 #include "so/random_problem.h"
+#include "so/walking_frames.h"
 
 namespace {
 
@@ -69,37 +70,16 @@ struct Walk {
 Walk& walk() {
   static Walk* w = [] {
     auto* w = new Walk;
-    w->model = rtmsk::model::Model::load(
-        rtmsk::io::dataFile(std::string(kDir) + "subject01_simbody_adjusted_StaticOp.osim"));
-    const auto k = rtmsk::io::readStorage(
-        rtmsk::io::dataFile(std::string(kDir) + "subject01_walk1_Kinematics.sto"));
+    rtmsk::so::walk_test::WalkFrames f = rtmsk::so::walk_test::loadWalkFrames(50, 70, 20);
+    w->model = f.model;
+    w->q = std::move(f.q);
+    w->qd = std::move(f.qd);
+    w->tau = std::move(f.tau);
     const auto& coords = w->model->coordinates();
-    rtmsk::id::InverseDynamics id(w->model);
     rtmsk::muscle::MomentArmLibrary::FitOptions fo;
     for (size_t c = 0; c < coords.size(); ++c) {
       fo.range_min.push_back(coords[c].range_min);
       fo.range_max.push_back(coords[c].range_max);
-    }
-    for (size_t row = 50; row + 2 < k.rows() && w->q.size() < 20; row += 70) {
-      std::vector<double> q[3];
-      for (int d = 0; d < 3; ++d) {
-        q[d].assign(coords.size(), 0.0);
-        for (size_t c = 0; c < coords.size(); ++c) {
-          const int col = k.find(coords[c].name);
-          if (col >= 0) q[d][c] = k.at(row + d, col);
-        }
-        w->model->degreesToRadians(q[d]);
-      }
-      const double h = k.time[row + 1] - k.time[row];
-      std::vector<double> qd(coords.size()), qdd(coords.size()), tau(coords.size());
-      for (size_t c = 0; c < coords.size(); ++c) {
-        qd[c] = (q[2][c] - q[0][c]) / (2 * h);
-        qdd[c] = (q[2][c] - 2 * q[1][c] + q[0][c]) / (h * h);
-      }
-      id.solve(q[1], qd, qdd, {}, tau);
-      w->q.push_back(q[1]);
-      w->qd.push_back(qd);
-      w->tau.push_back(tau);
     }
     for (size_t c = 0; c < coords.size(); ++c) {  // trial range + 10 deg
       double lo = 1e9, hi = -1e9;

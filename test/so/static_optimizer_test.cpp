@@ -26,6 +26,7 @@
 #include "rtmsk/muscle/moment_arm_library.h"
 #include "rtmsk/muscle/muscle_model.h"
 #include "rtmsk/muscle/path.h"
+#include "so/walking_frames.h"
 #include "sync/allocation_counter.h"
 
 namespace rtmsk::so {
@@ -33,43 +34,10 @@ namespace {
 
 const char* kDir = "opensim-models/Tutorials/Estimating_Joint_Reaction_Loads/";
 
-struct Walk {
-  std::shared_ptr<const model::Model> model;
-  std::vector<std::vector<double>> q, qd, tau;  // a few frames, swing-like (no external loads)
-};
+using Walk = walk_test::WalkFrames;
 
 Walk& walk() {
-  static Walk* w = [] {
-    auto* w = new Walk;
-    w->model = model::Model::load(
-        io::dataFile(std::string(kDir) + "subject01_simbody_adjusted_StaticOp.osim"));
-    const io::Table k =
-        io::readStorage(io::dataFile(std::string(kDir) + "subject01_walk1_Kinematics.sto"));
-    const auto& coords = w->model->coordinates();
-    id::InverseDynamics id(w->model);
-    for (size_t row = 100; row + 2 < k.rows() && w->q.size() < 8; row += 100) {
-      std::vector<double> q[3];
-      for (int d = 0; d < 3; ++d) {
-        q[d].assign(coords.size(), 0.0);
-        for (size_t c = 0; c < coords.size(); ++c) {
-          const int col = k.find(coords[c].name);
-          if (col >= 0) q[d][c] = k.at(row + d, col);
-        }
-        w->model->degreesToRadians(q[d]);
-      }
-      const double h = k.time[row + 1] - k.time[row];
-      std::vector<double> qd(coords.size()), qdd(coords.size()), tau(coords.size());
-      for (size_t c = 0; c < coords.size(); ++c) {
-        qd[c] = (q[2][c] - q[0][c]) / (2 * h);
-        qdd[c] = (q[2][c] - 2 * q[1][c] + q[0][c]) / (h * h);
-      }
-      EXPECT_EQ(id.solve(q[1], qd, qdd, {}, tau), id::Status::Ok);
-      w->q.push_back(q[1]);
-      w->qd.push_back(qd);
-      w->tau.push_back(tau);
-    }
-    return w;
-  }();
+  static Walk* w = new Walk(walk_test::loadWalkFrames(100, 100, 8));
   return *w;
 }
 
