@@ -64,6 +64,68 @@ const CoordinateForces& InverseDynamics::coordinateForces() const {
 int InverseDynamics::excludeForces(const std::vector<std::string>& names) {
   return impl_->coordinate_forces.exclude(names);
 }
+bool InverseDynamics::jointLoad(int body, SimTK::Transform& X_GB, SimTK::Vec3& torque,
+                                SimTK::Vec3& force) const {
+  const Impl& m = *impl_;
+  if (!m.tree || body <= 0 || body >= static_cast<int>(m.model->bodies().size())) return false;
+  X_GB = SimTK::Transform(m.tree->rotation(body), m.tree->origin(body));
+  torque = m.tree->jointTorque(body);
+  force = m.tree->jointForce(body);
+  return true;
+}
+
+Status InverseDynamics::accelerations(const std::vector<double>& q, const std::vector<double>& qd,
+                                      const std::vector<ExternalWrench>& wrenches,
+                                      const std::vector<double>& generalized,
+                                      std::vector<double>& qdd) {
+  Impl& m = *impl_;
+  const auto& coords = m.model->coordinates();
+  const size_t n = coords.size();
+  if (!m.tree || generalized.size() != n) return Status::Rejected;
+  qdd.assign(n, 0.0);
+  std::vector<double> bias(n), col(n);
+  if (solve(q, qd, qdd, wrenches, bias) != Status::Ok) return Status::Rejected;
+  std::vector<int> free;
+  for (size_t i = 0; i < n; ++i)
+    if (!coords[i].locked && !coords[i].prescribed) free.push_back(static_cast<int>(i));
+  const size_t k = free.size();
+  // M restricted to the free coordinates, one unit acceleration at a time.
+  std::vector<double> M(k * k), rhs(k);
+  for (size_t a = 0; a < k; ++a) {
+    qdd.assign(n, 0.0);
+    qdd[free[a]] = 1.0;
+    if (solve(q, qd, qdd, wrenches, col) != Status::Ok) return Status::Rejected;
+    for (size_t b = 0; b < k; ++b) M[b * k + a] = col[free[b]] - bias[free[b]];
+    rhs[a] = generalized[free[a]] - bias[free[a]];
+  }
+  // Cholesky (M is symmetric positive definite for a valid tree).
+  for (size_t i = 0; i < k; ++i) {
+    for (size_t j = 0; j <= i; ++j) {
+      double sum = M[i * k + j];
+      for (size_t p = 0; p < j; ++p) sum -= M[i * k + p] * M[j * k + p];
+      if (i == j) {
+        if (!(sum > 0)) return Status::Rejected;
+        M[i * k + i] = std::sqrt(sum);
+      } else {
+        M[i * k + j] = sum / M[j * k + j];
+      }
+    }
+  }
+  for (size_t i = 0; i < k; ++i) {  // L y = rhs
+    double sum = rhs[i];
+    for (size_t p = 0; p < i; ++p) sum -= M[i * k + p] * rhs[p];
+    rhs[i] = sum / M[i * k + i];
+  }
+  for (size_t i = k; i-- > 0;) {  // L^T x = y
+    double sum = rhs[i];
+    for (size_t p = i + 1; p < k; ++p) sum -= M[p * k + i] * rhs[p];
+    rhs[i] = sum / M[i * k + i];
+  }
+  qdd.assign(n, 0.0);
+  for (size_t a = 0; a < k; ++a) qdd[free[a]] = rhs[a];
+  return solve(q, qd, qdd, wrenches, col);
+}
+
 bool InverseDynamics::usesRecursivePass() const { return impl_->tree != nullptr; }
 const std::string& InverseDynamics::simbodyReason() const { return impl_->simbody_reason; }
 

@@ -375,9 +375,7 @@ double GeometryPath::length(const SimTK::State& s, PathWorkspace& workspace) con
   return entriesLength(w.entries.data(), computePath(s, w.entries.data()));
 }
 
-void GeometryPath::momentArms(const SimTK::State& s, PathWorkspace& workspace, double* out) const {
-  PathWorkspace::Impl& w = workspace.impl();
-  const auto& coords = model_->coordinates();
+size_t GeometryPath::unitTension(const SimTK::State& s, PathWorkspace::Impl& w) const {
   w.reserve(static_cast<size_t>(maxEntries()));
   const size_t n = computePath(s, w.entries.data());
   const PathEntry* e = w.entries.data();
@@ -393,15 +391,12 @@ void GeometryPath::momentArms(const SimTK::State& s, PathWorkspace& workspace, d
     w.force[k] += u;
     w.force[k + 1] -= u;
   }
-  w.body_forces.setToZero();
-  const auto& bodies = model_->bodies();
-  for (size_t k = 0; k < n; ++k) {
-    const SimTK::MobilizedBodyIndex mb = bodies[e[k].body].mobod;
-    const SimTK::Vec3 r = e[k].p_G - model_->bodyPose(s, e[k].body).p();
-    w.body_forces[mb] += SimTK::SpatialVec(r % w.force[k], w.force[k]);
-  }
-  model_->matter().multiplyBySystemJacobianTranspose(s, w.body_forces, w.mobility_forces);
-  for (size_t c = 0; c < coords.size(); ++c) out[c] = w.mobility_forces[coords[c].u_index];
+  return n;
+}
+
+void GeometryPath::addMovingPointForces(const SimTK::State& s, const PathWorkspace::Impl& w,
+                                        size_t n, double tension, double* out) const {
+  const PathEntry* e = w.entries.data();
   // Moving points also move in their body as their coordinate changes.
   for (size_t k = 0; k < n; ++k) {
     if (!e[k].point) continue;
@@ -412,9 +407,37 @@ void GeometryPath::momentArms(const SimTK::State& s, PathWorkspace& workspace, d
       const double slope = p.axis_function[a]->derivative(qOf(s, *model_, c), 1);
       const SimTK::Vec3 axis_G =
           model_->bodyPose(s, p.body).R() * (p.X_BF.R() * SimTK::Vec3(a == 0, a == 1, a == 2));
-      out[c] += slope * SimTK::dot(w.force[k], axis_G);
+      out[c] += tension * slope * SimTK::dot(w.force[k], axis_G);
     }
   }
+}
+
+void GeometryPath::tensionLoads(const SimTK::State& s, PathWorkspace& workspace, double tension,
+                                std::vector<PointLoad>& loads, double* mobility) const {
+  PathWorkspace::Impl& w = workspace.impl();
+  const size_t n = unitTension(s, w);
+  for (size_t k = 0; k < n; ++k) {
+    if (w.force[k] == SimTK::Vec3(0)) continue;
+    loads.push_back({w.entries[k].body, w.entries[k].p_G, tension * w.force[k]});
+  }
+  addMovingPointForces(s, w, n, tension, mobility);
+}
+
+void GeometryPath::momentArms(const SimTK::State& s, PathWorkspace& workspace, double* out) const {
+  PathWorkspace::Impl& w = workspace.impl();
+  const auto& coords = model_->coordinates();
+  const size_t n = unitTension(s, w);
+  const PathEntry* e = w.entries.data();
+  w.body_forces.setToZero();
+  const auto& bodies = model_->bodies();
+  for (size_t k = 0; k < n; ++k) {
+    const SimTK::MobilizedBodyIndex mb = bodies[e[k].body].mobod;
+    const SimTK::Vec3 r = e[k].p_G - model_->bodyPose(s, e[k].body).p();
+    w.body_forces[mb] += SimTK::SpatialVec(r % w.force[k], w.force[k]);
+  }
+  model_->matter().multiplyBySystemJacobianTranspose(s, w.body_forces, w.mobility_forces);
+  for (size_t c = 0; c < coords.size(); ++c) out[c] = w.mobility_forces[coords[c].u_index];
+  addMovingPointForces(s, w, n, 1.0, out);
 }
 
 void GeometryPath::pointsInGround(const SimTK::State& s, PathWorkspace& workspace,

@@ -132,4 +132,21 @@ void unitGeneralizedForce(const ActuatorSpec& a, const model::Model& m, const Si
   for (size_t c = 0; c < coords.size(); ++c) out[c] = mobility_forces[coords[c].u_index];
 }
 
+void actuatorLoads(const ActuatorSpec& a, const model::Model& m, const SimTK::State& s,
+                   double force, AppliedLoads& out) {
+  if (a.kind == ActuatorKind::Coordinate) {
+    out.generalized[a.coordinate] += force;
+    return;
+  }
+  const SimTK::Transform X_GA = m.bodyPose(s, a.body);
+  if (a.kind == ActuatorKind::Point) {
+    const SimTK::Vec3 f = force * (a.force_is_global ? a.direction : X_GA.R() * a.direction);
+    out.forces.push_back({a.body, a.point_is_global ? a.point : X_GA * a.point, f});
+    return;
+  }
+  const SimTK::Vec3 t = force * (a.torque_is_global ? a.direction : X_GA.R() * a.direction);
+  out.torques.emplace_back(a.body, t);
+  if (a.body_b >= 0) out.torques.emplace_back(a.body_b, -t);
+}
+
 }  // namespace rtmsk::so::detail

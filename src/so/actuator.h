@@ -11,6 +11,7 @@
 
 #include "rtmsk/io/xml.h"
 #include "rtmsk/model/model.h"
+#include "rtmsk/so/static_optimizer.h"
 
 namespace rtmsk::so::detail {
 
@@ -44,5 +45,11 @@ bool readActuator(const io::XmlElement& e, const io::XmlElement* defaults,
 void unitGeneralizedForce(const ActuatorSpec& a, const model::Model& model,
                           const SimTK::State& state, SimTK::Vector_<SimTK::SpatialVec>& body_forces,
                           SimTK::Vector& mobility_forces, double* out);
+
+/// The loads of actuator `a` exerting `force` (control x optimal force): a PointActuator's force
+/// at its point, a TorqueActuator's torque on bodyA and minus it on bodyB, a CoordinateActuator's
+/// generalized force. State realized to Position.
+void actuatorLoads(const ActuatorSpec& a, const model::Model& model, const SimTK::State& state,
+                   double force, AppliedLoads& out);
 
 }  // namespace rtmsk::so::detail

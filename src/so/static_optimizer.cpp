@@ -245,6 +245,17 @@ StaticOptimizer& StaticOptimizer::operator=(StaticOptimizer&&) noexcept = defaul
 
 const std::vector<std::string>& StaticOptimizer::names() const { return impl_->names; }
 const std::vector<ForceColumn>& StaticOptimizer::forceColumns() const { return impl_->columns; }
+
+void StaticOptimizer::appliedLoads(int j, double force, const SimTK::State& state,
+                                   AppliedLoads& out) const {
+  const Impl& d = *impl_;
+  const int nm = static_cast<int>(d.muscles.size());
+  if (j < nm) {
+    d.paths[j].tensionLoads(state, *d.path_ws, force, out.forces, out.generalized.data());
+    return;
+  }
+  detail::actuatorLoads(d.actuators[j - nm], *d.model, state, force, out);
+}
 int StaticOptimizer::muscleCount() const { return static_cast<int>(impl_->muscles.size()); }
 int StaticOptimizer::actuatorCount() const { return static_cast<int>(impl_->actuators.size()); }
 const std::vector<int>& StaticOptimizer::constrainedCoordinates() const {

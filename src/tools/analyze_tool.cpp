@@ -200,20 +200,27 @@ void runMuscleAnalysis(const io::XmlElement& a, const Model& model, const Kinema
     write(prefix + "_" + a.name() + "_" + arms[i].name + ".sto", arms[i], precision, log);
 }
 
-void runStaticOptimization(const io::XmlDocument& setup, const io::XmlElement& tool,
-                           const io::XmlElement& a, std::shared_ptr<const Model> model,
-                           const Kinematics& kin, double t0, double t1, const std::string& prefix,
-                           int precision, std::ostream& log) {
+// The tool's force sets for the SO machinery: replace_force_set and force_set_files (resolved
+// against the setup, each must exist).
+so::StaticOptimizerOptions toolForceSets(const io::XmlDocument& setup, const io::XmlElement& tool) {
   so::StaticOptimizerOptions so;
-  so.activation_exponent = a.getDoubleOr("activation_exponent", 2.0);
-  so.use_muscle_physiology = a.getBoolOr("use_muscle_physiology", true);
   so.replace_force_set = tool.getBoolOr("replace_force_set", false);
-  so.use_model_force_set = a.getBoolOr("use_model_force_set", true);
   for (const auto& f : tool.getStrings("force_set_files")) {
     const std::string p = setup.resolve(f);
     if (!std::filesystem::exists(p)) tool.fail("force_set_files: '" + p + "' does not exist");
     so.force_set_files.push_back(p);
   }
+  return so;
+}
+
+void runStaticOptimization(const io::XmlDocument& setup, const io::XmlElement& tool,
+                           const io::XmlElement& a, std::shared_ptr<const Model> model,
+                           const Kinematics& kin, double t0, double t1, const std::string& prefix,
+                           int precision, std::ostream& log) {
+  so::StaticOptimizerOptions so = toolForceSets(setup, tool);
+  so.activation_exponent = a.getDoubleOr("activation_exponent", 2.0);
+  so.use_muscle_physiology = a.getBoolOr("use_muscle_physiology", true);
+  so.use_model_force_set = a.getBoolOr("use_model_force_set", true);
   so::StaticOptimizer solver(model, so);
   for (const auto& w : solver.warnings()) log << "warning: " << w << "\n";
 
@@ -318,6 +325,174 @@ void runStaticOptimization(const io::XmlDocument& setup, const io::XmlElement& t
   write(prefix + "_" + a.name() + "_force.sto", force, precision, log);
 }
 
+// OpenSim's JointReaction analysis: the actuators exert the forces of forces_file (muscles along
+// their paths, reserves and residuals), with the external loads, gravity and the model's
+// passive forces; the accelerations follow from forward dynamics (as OpenSim realizes
+// Acceleration with the actuation overridden) and each requested joint's reaction is the
+// spatial force across it (Simbody's mobilizer reaction), on the child at the child joint frame
+// or on the parent at the parent joint frame, expressed in ground, the child or the parent body
+// (or a named body), with that frame origin as the point.
+void runJointReaction(const io::XmlDocument& setup, const io::XmlElement& tool,
+                      const io::XmlElement& a, std::shared_ptr<const Model> model,
+                      const Kinematics& kin, double t0, double t1, const std::string& prefix,
+                      int precision, std::ostream& log) {
+  std::string forces_name = a.getStringOr("forces_file", "");
+  std::replace(forces_name.begin(), forces_name.end(), '\\', '/');  // Windows setups
+  if (forces_name.empty() || forces_name == "Unassigned")
+    a.fail("forces_file is required (reactions from muscle states are not supported)");
+  const std::string forces_path = setup.resolve(forces_name);
+  if (!std::filesystem::exists(forces_path))
+    a.fail("forces_file '" + forces_path + "' does not exist");
+  const io::Table forces = io::readStorage(forces_path);
+
+  so::StaticOptimizer actuators(model, toolForceSets(setup, tool));
+  const auto& names = actuators.names();
+  std::vector<int> column(names.size());
+  for (size_t j = 0; j < names.size(); ++j) {
+    column[j] = forces.find(names[j]);
+    if (column[j] < 0)
+      a.fail("forces_file '" + forces_path + "' has no column for actuator '" + names[j] + "'");
+  }
+
+  // Requested reactions.
+  struct Key {
+    int joint;
+    bool on_child;
+    int frame;  // body index (0 ground)
+  };
+  std::vector<std::string> joints = a.getStrings("joint_names");
+  if (joints.size() == 1 && (joints[0] == "all" || joints[0] == "ALL")) {
+    joints.clear();
+    for (const auto& j : model->joints()) joints.push_back(j.name);
+  }
+  const std::vector<std::string> on = a.getStrings("apply_on_bodies");
+  const std::vector<std::string> in = a.getStrings("express_in_frame");
+  std::vector<Key> keys;
+  io::Table out;
+  out.name = "Joint Reaction Loads";
+  out.header_text = {"This file contains the reaction forces and moments",
+                     "applied to the specified body of a joint pair and expressed  in the "
+                     "specified reference frame.",
+                     "", "Units are S.I. units (seconds, meters, Newtons, ...)"};
+  for (size_t i = 0; i < joints.size(); ++i) {
+    const int j = model->findJoint(joints[i]);
+    if (j < 0) a.fail("joint_names: no joint '" + joints[i] + "' in the model");
+    const model::JointInfo& ji = model->joints()[j];
+    if (ji.reversed) a.fail("joint '" + joints[i] + "' is reversed in the tree: not supported");
+    const std::string on_i = on.empty() ? "child" : on[std::min(i, on.size() - 1)];
+    const std::string in_i = in.empty() ? "ground" : in[std::min(i, in.size() - 1)];
+    Key k;
+    k.joint = j;
+    k.on_child = on_i != "parent";
+    if (in_i == "ground") {
+      k.frame = 0;
+    } else if (in_i == "child" || in_i == "parent") {
+      k.frame = in_i == "child" ? ji.child_body : ji.parent_body;
+    } else {
+      k.frame = model->findBody(in_i);
+      if (k.frame < 0) a.fail("express_in_frame: no body or frame '" + in_i + "'");
+    }
+    keys.push_back(k);
+    const std::string root = joints[i] + "_on_" +
+                             model->bodies()[k.on_child ? ji.child_body : ji.parent_body].name +
+                             "_in_" + model->bodies()[k.frame].name;
+    for (const char* c : {"_fx", "_fy", "_fz", "_mx", "_my", "_mz", "_px", "_py", "_pz"})
+      out.labels.push_back(root + c);
+  }
+
+  const std::unique_ptr<detail::LoadSignals> loads = detail::readSetupLoads(setup, *model, log);
+  id::InverseDynamics id(model);
+  if (!id.usesRecursivePass())
+    a.fail("JointReaction needs rtmsk's recursive dynamics pass: " + id.simbodyReason());
+  for (const auto& c : model->couplers())
+    if (c.enforced)
+      a.fail("JointReaction with CoordinateCouplerConstraints (here '" + c.name +
+             "') is not supported yet: its forward dynamics would ignore the coupling");
+  const size_t nc = model->coordinates().size();
+  SimTK::State s = model->defaultState();
+  std::vector<id::ExternalWrench> wrenches;
+  so::AppliedLoads applied;
+  std::vector<double> qdd, row(out.labels.size());
+  const std::vector<size_t> record = recordRows(kin.time, t0, t1, a.getIntOr("step_interval", 1));
+  detail::Progress progress(log, "JointReaction", record.size());
+  for (size_t ri : record) {
+    progress.step();
+    const double t = kin.time[ri];
+    model->setQ(s, kin.q[ri]);
+    model->setU(s, kin.qd[ri]);
+    model->system().realize(s, SimTK::Stage::Position);
+    wrenches.clear();
+    if (loads) loads->evaluate(s, t, wrenches);
+    applied.clear(nc);
+    // Actuator forces at t, linearly interpolated as OpenSim's Storage::getDataAtTime.
+    size_t r1 = 0;
+    while (r1 + 1 < forces.rows() && forces.time[r1] < t) ++r1;
+    const size_t r0 = r1 > 0 ? r1 - 1 : 0;
+    const double span = forces.time[r1] - forces.time[r0];
+    const double w = span > 0 ? std::clamp((t - forces.time[r0]) / span, 0.0, 1.0) : 1.0;
+    for (size_t j = 0; j < names.size(); ++j) {
+      const double f = (1 - w) * forces.at(r0, column[j]) + w * forces.at(r1, column[j]);
+      actuators.appliedLoads(static_cast<int>(j), f, s, applied);
+    }
+    for (const auto& pl : applied.forces) {
+      if (pl.body <= 0) continue;
+      id::ExternalWrench e;
+      e.body = pl.body;
+      e.point = pl.point;
+      e.force = pl.force;
+      wrenches.push_back(e);
+    }
+    for (const auto& [body, torque] : applied.torques) {
+      if (body <= 0) continue;
+      id::ExternalWrench e;
+      e.body = body;
+      e.point = model->bodyPose(s, body).p();
+      e.torque = torque;
+      wrenches.push_back(e);
+    }
+    if (id.accelerations(kin.q[ri], kin.qd[ri], wrenches, applied.generalized, qdd) !=
+        id::Status::Ok)
+      throw std::runtime_error("JointReaction: forward dynamics failed at t = " +
+                               std::to_string(t));
+    size_t c = 0;
+    for (const Key& k : keys) {
+      const model::JointInfo& ji = model->joints()[k.joint];
+      SimTK::Transform X_GB;
+      SimTK::Vec3 torque, force;
+      id.jointLoad(ji.child_body, X_GB, torque, force);
+      // The load the parent puts on the child's subtree, about the child origin: move it to
+      // the joint frame of the body it acts on (and negate it for the parent).
+      SimTK::Vec3 point;
+      if (k.on_child) {
+        point = X_GB * ji.X_BM.p();
+      } else {
+        SimTK::Transform X_GP;
+        if (ji.parent_body == 0) {
+          X_GP = SimTK::Transform();
+        } else {
+          SimTK::Vec3 tp, fp;
+          id.jointLoad(ji.parent_body, X_GP, tp, fp);
+        }
+        point = X_GP * ji.X_PF.p();
+        force = -force;
+        torque = -torque;
+      }
+      const SimTK::Vec3 moment = torque + (X_GB.p() - point) % force;
+      SimTK::Transform X_GE;
+      if (k.frame != 0) {
+        SimTK::Vec3 tp, fp;
+        id.jointLoad(k.frame, X_GE, tp, fp);
+      }
+      const SimTK::Vec3 f_E = ~X_GE.R() * force, m_E = ~X_GE.R() * moment, p_E = ~X_GE * point;
+      for (const SimTK::Vec3* v : {&f_E, &m_E, &p_E})
+        for (int d = 0; d < 3; ++d) row[c++] = (*v)[d];
+    }
+    out.appendRow(t, row);
+  }
+  progress.finish();
+  write(prefix + "_" + a.name() + "_ReactionLoads.sto", out, precision, log);
+}
+
 }  // namespace
 
 int runAnalyzeTool(const io::XmlDocument& setup, const ToolOptions& options) {
@@ -333,8 +508,9 @@ int runAnalyzeTool(const io::XmlDocument& setup, const ToolOptions& options) {
   for (const auto& a : objects->children) {
     if (!isOn(a)) continue;
     if (a.tag == "StaticOptimization") need_acc = true;
-    if (a.tag != "StaticOptimization" && a.tag != "MuscleAnalysis")
-      a.fail("analysis " + a.tag + " is not supported (MuscleAnalysis, StaticOptimization)");
+    if (a.tag != "StaticOptimization" && a.tag != "MuscleAnalysis" && a.tag != "JointReaction")
+      a.fail("analysis " + a.tag +
+             " is not supported (MuscleAnalysis, StaticOptimization, JointReaction)");
   }
   const Kinematics kin = prepareKinematics(setup, tool, *model, need_acc, log);
   const double ti = tool.getDoubleOr("initial_time", -kInf);
@@ -348,6 +524,8 @@ int runAnalyzeTool(const io::XmlDocument& setup, const ToolOptions& options) {
     const double t1 = std::min(tf, a.getDoubleOr("end_time", kInf));
     if (a.tag == "MuscleAnalysis") {
       runMuscleAnalysis(a, *model, kin, t0, t1, prefix, precision, log);
+    } else if (a.tag == "JointReaction") {
+      runJointReaction(setup, tool, a, model, kin, t0, t1, prefix, precision, log);
     } else {
       runStaticOptimization(setup, tool, a, model, kin, t0, t1, prefix, precision, log);
     }

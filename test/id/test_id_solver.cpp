@@ -174,4 +174,30 @@ TEST(IdSolver, RecursivePassEqualsSimbodyOnEveryModel) {
   EXPECT_GE(fast, 20);
 }
 
+// Forward dynamics through the same pass inverts solve(): the generalized forces of a random
+// motion give that motion's accelerations back.
+TEST(IdSolver, AccelerationsInvertSolve) {
+  auto model = gait2392();
+  InverseDynamics id(model);
+  const size_t n = model->coordinates().size();
+  std::mt19937 rng(3);
+  std::uniform_real_distribution<double> u(-1, 1);
+  std::vector<double> q(n), qd(n), qdd(n), tau(n), back(n);
+  for (size_t i = 0; i < n; ++i) {
+    q[i] = 0.3 * u(rng);
+    qd[i] = u(rng);
+    qdd[i] = 5 * u(rng);
+  }
+  std::vector<ExternalWrench> w(1);
+  w[0].body = model->findBody("calcn_r");
+  w[0].force = SimTK::Vec3(30, 600, -20);
+  w[0].point = SimTK::Vec3(0.2, 0.0, 0.1);
+  ASSERT_EQ(id.solve(q, qd, qdd, w, tau), Status::Ok);
+  ASSERT_EQ(id.accelerations(q, qd, w, tau, back), Status::Ok);
+  double worst = 0;
+  for (size_t i = 0; i < n; ++i) worst = std::max(worst, std::abs(back[i] - qdd[i]));
+  std::printf("forward dynamics round trip: max |qdd - qdd'| %.3g\n", worst);
+  EXPECT_LT(worst, 1e-8);
+}
+
 }  // namespace

@@ -406,5 +406,42 @@ TEST(AnalyzeTool, StaticOptimizationWithAnkleLimitSpring) {
   fs::remove_all(dir);
 }
 
+// The tutorial's JointReaction (hip contact force from the 92-muscle SO forces) against OpenSim's
+// own output in OutputReference: reactions on femur_r and pelvis at hip_r, ground_pelvis.
+TEST(AnalyzeTool, JointReactionGait2392MatchesOpenSim) {
+  const std::string tut = io::dataFile("opensim-models/Tutorials/Estimating_Joint_Reaction_Loads");
+  const std::string dir = tempDir("joint_reaction");
+  std::string xml = readText(tut + "/setup_JointReaction.xml");
+  replaceAll(
+      xml, "ResultsStaticOptimization\\subject01_StaticOptimization_force.sto",
+      tut + "/OutputReference/ResultsStaticOptimization/subject01_StaticOptimization_force.sto");
+  replaceAll(xml, "subject01_simbody_adjusted.osim",
+             tut + "/subject01_simbody_adjusted_StaticOp.osim");
+  for (const char* f : {"foot_floor_loads.xml", "gait2392_SO_weak_Residual_Actuators.xml",
+                        "subject01_walk1_Kinematics.sto"})
+    replaceAll(xml, std::string(">") + f + "<", ">" + tut + "/" + f + "<");
+  replaceAll(xml, "> gait2392_SO_weak_Residual_Actuators.xml<",
+             ">" + tut + "/gait2392_SO_weak_Residual_Actuators.xml<");
+  ToolOptions o;
+  ASSERT_TRUE(runStaged(dir, xml, o));
+  const io::Table out =
+      io::readStorage(o.output_dir + "/subject01_JointReaction_ReactionLoads.sto");
+  const io::Table ref = io::readStorage(
+      tut + "/OutputReference/ResultsStaticOptimization/subject01_JointReaction_ReactionLoads.sto");
+  ASSERT_EQ(out.labels, ref.labels);
+  ASSERT_EQ(out.rows(), ref.rows());
+  auto isPoint = [](const std::string& l) {
+    const std::string e = l.substr(l.size() - 3);
+    return e == "_px" || e == "_py" || e == "_pz";
+  };
+  // Hip contact forces reach 2.5 kN; OpenSim's forward-dynamics accelerations and ours differ
+  // only by the solver round-off of the SO forces it was given.
+  const Errors f = compare(out, ref, 0.5, "JointReaction forces/moments (N, N m)",
+                           [&](const std::string& l) { return !isPoint(l); });
+  const Errors p = compare(out, ref, 1e-6, "JointReaction points (m)", isPoint);
+  EXPECT_EQ(f.columns + p.columns, ref.columns());
+  fs::remove_all(dir);
+}
+
 }  // namespace
 }  // namespace rtmsk::tools

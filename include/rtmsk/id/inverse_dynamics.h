@@ -53,6 +53,20 @@ class InverseDynamics {
 
   const model::Model& model() const;
 
+  /// Forward dynamics through the same pass (offline use; allocates): the accelerations at which
+  /// solve() would return `generalized` (the applied generalized forces, e.g. coordinate
+  /// actuators), from the mass matrix of n + 1 passes. Locked and prescribed coordinates keep
+  /// zero acceleration (their lock takes up the rest); CoordinateCouplerConstraints are not
+  /// applied (callers reject coupled models). Afterwards jointLoad() describes that
+  /// motion. Rejected when the recursive pass is not used or the mass matrix is singular.
+  Status accelerations(const std::vector<double>& q, const std::vector<double>& qd,
+                       const std::vector<ExternalWrench>& wrenches,
+                       const std::vector<double>& generalized, std::vector<double>& qdd);
+  /// After a solve() (or accelerations()) with the recursive pass: body b's pose in ground and the
+  /// spatial force its parent applies on it and its subtree through their joint (torque about the
+  /// body origin, force; ground axes), as Simbody's mobilizer reaction. False otherwise.
+  bool jointLoad(int body, SimTK::Transform& X_GB, SimTK::Vec3& torque, SimTK::Vec3& force) const;
+
  private:
   struct Impl;
   std::unique_ptr<Impl> impl_;

@@ -50,6 +50,13 @@ class PathWorkspace {
   std::unique_ptr<Impl> impl_;
 };
 
+/// A force on a body at a point, both in ground (one path point's share of a muscle's tension).
+struct PointLoad {
+  int body = 0;  ///< index into Model::bodies()
+  SimTK::Vec3 point{0};
+  SimTK::Vec3 force{0};
+};
+
 class GeometryPath {
  public:
   /// Reads the path of a muscle (or PathActuator) element of `model`'s document. Throws
@@ -67,6 +74,13 @@ class GeometryPath {
   /// Moment arm about every model coordinate (OpenSim order) into out[0..nCoordinates), state
   /// realized to Position. Allocation-free with a workspace.
   void momentArms(const SimTK::State& state, PathWorkspace& workspace, double* out) const;
+  /// The loads a tension (N) along the current path applies, as OpenSim's
+  /// GeometryPath::addInEquivalentForces: a force on each point toward its neighbours on other
+  /// bodies (appended to `loads`), and for MovingPathPoints the generalized force of the point
+  /// moving with its coordinate (added into mobility[coordinate], model order). Realized to
+  /// Position.
+  void tensionLoads(const SimTK::State& state, PathWorkspace& workspace, double tension,
+                    std::vector<PointLoad>& loads, double* mobility) const;
   /// Lengthening speed (m/s) given the moment arms momentArms() just gave for this state:
   /// -sum_c r_c qdot_c (state's speeds). Exact for paths of points (the length depends on q only).
   double lengtheningSpeed(const SimTK::State& state, const double* moment_arms) const;
@@ -101,6 +115,9 @@ class GeometryPath {
   GeometryPath();
   int maxEntries() const;
   size_t computePath(const SimTK::State& state, PathEntry* entries) const;
+  size_t unitTension(const SimTK::State& state, PathWorkspace::Impl& w) const;
+  void addMovingPointForces(const SimTK::State& state, const PathWorkspace::Impl& w, size_t n,
+                            double tension, double* out) const;
   void applyWraps(const SimTK::State& state, PathEntry* entries, size_t& n) const;
   double entriesLength(const PathEntry* entries, size_t n) const;
 

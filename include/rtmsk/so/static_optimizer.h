@@ -24,8 +24,10 @@
 #include <Eigen/Core>
 #include <memory>
 #include <string>
+#include <utility>
 #include <vector>
 
+#include "rtmsk/muscle/path.h"
 #include "rtmsk/so/ipopt_solver.h"
 #include "rtmsk/so/qp_solver.h"
 #include "rtmsk/so/solve_status.h"
@@ -82,6 +84,19 @@ struct ForceColumn {
   std::string type;  ///< OpenSim class
 };
 
+/// Loads that muscles and actuators apply (for JointReaction): forces at points, torques on
+/// bodies, generalized forces (model coordinate order); all in ground.
+struct AppliedLoads {
+  std::vector<muscle::PointLoad> forces;
+  std::vector<std::pair<int, SimTK::Vec3>> torques;  ///< (body, torque)
+  std::vector<double> generalized;
+  void clear(size_t n_coordinates) {
+    forces.clear();
+    torques.clear();
+    generalized.assign(n_coordinates, 0.0);
+  }
+};
+
 class StaticOptimizer {
  public:
   /// Reads muscles and actuators. Throws std::runtime_error / io::XmlError (file:line) for bad
@@ -104,6 +119,12 @@ class StaticOptimizer {
   const model::Model& model() const;
 
   StaticOptimizationFrame makeFrame() const;
+
+  /// Adds the loads of names()[j] exerting `force` (N or N m, as the force file lists it) at a
+  /// state realized to Position: a muscle along its path (muscle::GeometryPath::tensionLoads), a
+  /// PointActuator at its point, a TorqueActuator on bodyA (and the opposite on bodyB), a
+  /// CoordinateActuator on its coordinate. `out` must be sized (AppliedLoads::clear).
+  void appliedLoads(int j, double force, const SimTK::State& state, AppliedLoads& out) const;
 
   /// q, qd (rad, rad/s, m, m/s) and tau (generalized forces from inverse dynamics, N m / N) in
   /// model coordinate order; with couplers, q/qd (and the accelerations behind tau) must satisfy
