@@ -21,7 +21,7 @@ namespace {
 struct Case {
   std::string title;
   std::string setup;                // in the data, relative
-  std::vector<std::string> inputs;  // staged beside the setup when it names bare file names
+  std::vector<std::string> inputs;  // staged beside the setup (or "data file|path in the stage")
   std::string model;                // model override ("" = the setup's model_file)
   std::string output;               // file the tool writes in the output dir
   std::string reference;            // OpenSim's output, relative to the data
@@ -165,6 +165,16 @@ int main() {
        jrl +
            "OutputReference/ResultsStaticOptimization/subject01_StaticOptimization_activation.sto",
        0.025},
+      {"joint reaction loads, gait2392 walking: hip contact force from those muscle forces",
+       jrl + "setup_JointReaction.xml",
+       {jrl + "foot_floor_loads.xml", jrl + "subject01_walk1_grf.mot",
+        jrl + "gait2392_SO_weak_Residual_Actuators.xml", jrl + "subject01_walk1_Kinematics.sto",
+        jrl + "OutputReference/ResultsStaticOptimization/subject01_StaticOptimization_force.sto" +
+            "|ResultsStaticOptimization/subject01_StaticOptimization_force.sto"},
+       jrl + "subject01_simbody_adjusted_StaticOp.osim",
+       "subject01_JointReaction_ReactionLoads.sto",
+       jrl + "OutputReference/ResultsStaticOptimization/subject01_JointReaction_ReactionLoads.sto",
+       1.0},
   };
   const fs::path demo_dir = fs::temp_directory_path() / "rtmsk_demo";
   int failures = 0, k = 0;
@@ -182,7 +192,12 @@ int main() {
         setup = (out / fs::path(c.setup).filename()).string();
         fs::copy_file(rtmsk::io::dataFile(c.setup), setup);
         for (const auto& f : c.inputs) {
-          fs::copy_file(rtmsk::io::dataFile(f), out / fs::path(f).filename());
+          const size_t bar = f.find('|');
+          const std::string src = f.substr(0, bar);
+          const fs::path dst =
+              bar == std::string::npos ? out / fs::path(f).filename() : out / f.substr(bar + 1);
+          fs::create_directories(dst.parent_path());
+          fs::copy_file(rtmsk::io::dataFile(src), dst);
         }
       }
       rtmsk::tools::ToolOptions options;
