@@ -115,9 +115,13 @@ void IKSolver::Impl::setup() {
   const auto& sys = m().system();
   state = m().defaultState();
   sys.realize(state, SimTK::Stage::Position);
-  if (state.getNQ() != state.getNU()) {
-    throw std::invalid_argument("IKSolver: model " + m().name() +
-                                " has quaternion mobilizers (nq != nu); not supported");
+  // The solver steps q along Jacobians in u: that needs qdot = u, which BallJoint, FreeJoint
+  // and EllipsoidJoint (angular-velocity speeds) do not have.
+  for (const auto& j : m().joints()) {
+    if (j.type == "BallJoint" || j.type == "FreeJoint" || j.type == "EllipsoidJoint") {
+      throw std::invalid_argument("IKSolver: model " + m().name() + " has a " + j.type + " ('" +
+                                  j.name + "', speeds are angular velocities); not supported");
+    }
   }
   q = m().getQ(state);
 

@@ -674,9 +674,16 @@ class Reader {
       c.q_index = SimTK::QIndex(mb.getFirstQIndex(s) + c.mobility);
       c.u_index = SimTK::UIndex(mb.getFirstUIndex(s) + c.mobility);
     }
-    if (s.getNQ() != static_cast<int>(m_.coordinates.size()) ||
+    // In Euler-angle mode Simbody keeps a Ball's or Free's fourth (quaternion) q slot, unused:
+    // count the q's the mobilizers use.
+    int nq_used = 0;
+    for (SimTK::MobilizedBodyIndex b(1); b < m_.matter.getNumBodies(); ++b)
+      nq_used += m_.matter.getMobilizedBody(b).getNumQ(s);
+    if (nq_used != static_cast<int>(m_.coordinates.size()) ||
         s.getNU() != static_cast<int>(m_.coordinates.size()))
-      throw ModelError(m_.path + ": internal error: state size does not match the coordinates");
+      throw ModelError(m_.path + ": internal error: state size (" + std::to_string(nq_used) +
+                       " q, " + std::to_string(s.getNU()) + " u) does not match the " +
+                       std::to_string(m_.coordinates.size()) + " coordinates");
     m_.tree_order.resize(m_.coordinates.size());
     for (size_t i = 0; i < m_.coordinates.size(); ++i) m_.tree_order[i] = static_cast<int>(i);
     std::sort(m_.tree_order.begin(), m_.tree_order.end(),

@@ -1,5 +1,6 @@
 // InverseDynamics per-frame solver: input checks, and physics an independent derivation gives.
 #include <gtest/gtest.h>
+#include <unistd.h>
 
 #include <algorithm>
 #include <atomic>
@@ -7,8 +8,10 @@
 #include <cstdio>
 #include <cstdlib>
 #include <filesystem>
+#include <fstream>
 #include <new>
 #include <random>
+#include <sstream>
 
 #include "rtmsk/id/inverse_dynamics.h"
 #include "rtmsk/io/data_path.h"
@@ -198,6 +201,138 @@ TEST(IdSolver, AccelerationsInvertSolve) {
   for (size_t i = 0; i < n; ++i) worst = std::max(worst, std::abs(back[i] - qdd[i]));
   std::printf("forward dynamics round trip: max |qdd - qdd'| %.3g\n", worst);
   EXPECT_LT(worst, 1e-8);
+}
+
+// A generated chain of joints with rotated and translated offset frames; a CustomJoint in it has
+// a knee-like coordinate that drives two rotations and a translation.
+struct ChainJoint {
+  const char* type;
+  std::vector<const char*> coords;
+};
+
+std::shared_ptr<const Model> loadChain(const std::vector<ChainJoint>& chain, bool offsets = true) {
+  std::ostringstream x;
+  x << "<?xml version=\"1.0\"?><OpenSimDocument Version=\"40000\"><Model name=\"chain\">"
+    << "<gravity>0 -9.80665 0</gravity><Ground name=\"ground\"/><BodySet><objects>";
+  for (size_t i = 0; i < chain.size(); ++i)
+    x << "<Body name=\"b" << i << "\"><mass>" << 1.0 + 0.3 * i << "</mass><mass_center>0.02 "
+      << -0.1 - 0.01 * i << " 0.03</mass_center><inertia>0.02 0.03 0.025 0.001 -0.002 0.0015"
+      << "</inertia></Body>";
+  x << "</objects></BodySet><JointSet><objects>";
+  for (size_t i = 0; i < chain.size(); ++i) {
+    const std::string parent = i == 0 ? "/ground" : "/bodyset/b" + std::to_string(i - 1);
+    x << "<" << chain[i].type << " name=\"j" << i << "\"><socket_parent_frame>p" << i
+      << "</socket_parent_frame><socket_child_frame>c" << i << "</socket_child_frame>";
+    if (std::string(chain[i].type) == "CustomJoint") {
+      // rotation1 = knee, rotation2 = 0.3 knee^2 (same coordinate), rotation3 = twist,
+      // translation1 = 0.02 knee + 0.01 knee^3.
+      x << "<SpatialTransform>"
+        << "<TransformAxis name=\"rotation1\"><coordinates>knee</coordinates><axis>0 0 1</axis>"
+        << "<function><LinearFunction><coefficients>1 0</coefficients></LinearFunction>"
+        << "</function></TransformAxis>"
+        << "<TransformAxis name=\"rotation2\"><coordinates>knee</coordinates><axis>1 0 0</axis>"
+        << "<function><PolynomialFunction><coefficients>0.3 0 0</coefficients>"
+        << "</PolynomialFunction></function></TransformAxis>"
+        << "<TransformAxis name=\"rotation3\"><coordinates>twist</coordinates><axis>0 1 0</axis>"
+        << "<function><LinearFunction><coefficients>1 0</coefficients></LinearFunction>"
+        << "</function></TransformAxis>"
+        << "<TransformAxis name=\"translation1\"><coordinates>knee</coordinates><axis>1 0 0"
+        << "</axis><function><PolynomialFunction><coefficients>0.01 0 0.02 0</coefficients>"
+        << "</PolynomialFunction></function></TransformAxis>"
+        << "<TransformAxis name=\"translation2\"><axis>0 1 0</axis><function><Constant>"
+        << "<value>0.05</value></Constant></function></TransformAxis>"
+        << "<TransformAxis name=\"translation3\"><axis>0 0 1</axis><function><Constant>"
+        << "<value>0</value></Constant></function></TransformAxis></SpatialTransform>";
+    }
+    x << "<coordinates>";
+    for (const char* c : chain[i].coords) x << "<Coordinate name=\"" << c << "\"/>";
+    x << "</coordinates><frames><PhysicalOffsetFrame name=\"p" << i << "\"><socket_parent>"
+      << parent << "</socket_parent>";
+    if (offsets)
+      x << "<translation>0.01 " << -0.2 - 0.01 * i << " 0.02</translation><orientation>0.1 "
+        << 0.05 * i << " -0.2</orientation>";
+    x << "</PhysicalOffsetFrame><PhysicalOffsetFrame name=\"c" << i << "\"><socket_parent>"
+      << "/bodyset/b" << i << "</socket_parent>";
+    if (offsets)
+      x << "<translation>0 0.03 -0.01</translation><orientation>-0.3 0.2 0.1</orientation>";
+    x << "</PhysicalOffsetFrame></frames></" << chain[i].type << ">";
+  }
+  x << "</objects></JointSet></Model></OpenSimDocument>\n";
+  const std::string file = (std::filesystem::temp_directory_path() /
+                            ("rtmsk_joint_chain_" + std::to_string(::getpid()) + ".osim"))
+                               .string();
+  std::ofstream(file) << x.str();
+  std::shared_ptr<const Model> model = Model::load(file);
+  std::filesystem::remove(file);
+  return model;
+}
+
+// Max |tau_recursive - tau_Simbody| and the largest |tau| over random states.
+std::pair<double, double> compareEngines(const std::shared_ptr<const Model>& model) {
+  InverseDynamics mine(model), simbody(model, rtmsk::id::Engine::Simbody);
+  const size_t n = model->coordinates().size();
+  std::mt19937 rng(11);
+  std::uniform_real_distribution<double> u(-1, 1);
+  double worst = 0, scale = 1;
+  for (int trial = 0; trial < 20; ++trial) {
+    std::vector<double> q(n), qd(n), qdd(n), t1(n), t2(n);
+    for (size_t i = 0; i < n; ++i) {
+      q[i] = u(rng);
+      qd[i] = 2 * u(rng);
+      qdd[i] = 10 * u(rng);
+    }
+    std::vector<ExternalWrench> w(1);
+    w[0].body = static_cast<int>(model->bodies().size()) - 2;
+    w[0].force = SimTK::Vec3(5 * u(rng), 20 * u(rng), 5 * u(rng));
+    w[0].point = SimTK::Vec3(u(rng), u(rng), u(rng));
+    w[0].torque = SimTK::Vec3(u(rng), u(rng), u(rng));
+    EXPECT_EQ(mine.solve(q, qd, qdd, w, t1), Status::Ok);
+    EXPECT_EQ(simbody.solve(q, qd, qdd, w, t2), Status::Ok);
+    for (size_t i = 0; i < n; ++i) {
+      worst = std::max(worst, std::abs(t1[i] - t2[i]));
+      scale = std::max(scale, std::abs(t2[i]));
+    }
+  }
+  return {worst, scale};
+}
+
+// The joint types the recursive pass handles beyond the data's models (Gimbal, Planar, Slider
+// appear in none of them), against Simbody's pass.
+TEST(IdSolver, RecursivePassEqualsSimbodyForEveryJointType) {
+  const auto model = loadChain({{"GimbalJoint", {"g_1", "g_2", "g_3"}},
+                                {"PlanarJoint", {"p_rz", "p_tx", "p_ty"}},
+                                {"UniversalJoint", {"u_1", "u_2"}},
+                                {"SliderJoint", {"s_t"}},
+                                {"PinJoint", {"pin"}},
+                                {"CustomJoint", {"knee", "twist"}},
+                                {"WeldJoint", {}},
+                                {"PinJoint", {"pin2"}}});
+  InverseDynamics mine(model);
+  ASSERT_TRUE(mine.usesRecursivePass()) << mine.simbodyReason();
+  const auto [worst, scale] = compareEngines(model);
+  std::printf("joint chain: max |tau - Simbody| %.3g (largest tau %.3g)\n", worst, scale);
+  EXPECT_LE(worst, 1e-9 * scale);
+}
+
+// BallJoint and FreeJoint models load (Euler angles, as OpenSim; Simbody keeps an unused
+// quaternion slot), put the body where the coordinates say, and take Simbody's pass.
+TEST(IdSolver, BallAndFreeJointModelsUseSimbodysPass) {
+  const auto free = loadChain({{"FreeJoint", {"rx", "ry", "rz", "tx", "ty", "tz"}}}, false);
+  SimTK::State s = free->defaultState();
+  free->setQ(s, {0, 0, 0, 0.4, 1.1, -0.3});
+  free->system().realize(s, SimTK::Stage::Position);
+  const SimTK::Vec3 p = free->bodyPose(s, 1).p();
+  EXPECT_NEAR((p - SimTK::Vec3(0.4, 1.1, -0.3)).norm(), 0.0, 1e-12) << p;
+  const auto model = loadChain({{"FreeJoint", {"f_rx", "f_ry", "f_rz", "f_tx", "f_ty", "f_tz"}},
+                                {"BallJoint", {"b_1", "b_2", "b_3"}},
+                                {"PinJoint", {"pin"}}});
+  InverseDynamics id(model);
+  EXPECT_FALSE(id.usesRecursivePass());
+  EXPECT_NE(id.simbodyReason().find("FreeJoint"), std::string::npos) << id.simbodyReason();
+  const size_t n = model->coordinates().size();
+  std::vector<double> q(n, 0.1), qd(n, 0.2), qdd(n, 0.3), tau(n);
+  EXPECT_EQ(id.solve(q, qd, qdd, {}, tau), Status::Ok);
+  for (double t : tau) EXPECT_TRUE(std::isfinite(t));
 }
 
 }  // namespace
