@@ -79,6 +79,14 @@ std::unique_ptr<TreeDynamics> TreeDynamics::create(const model::Model& model,
     } else if (type == "PlanarJoint") {
       J.rotations = {axis(0, 0, 1, 0)};
       J.translations = {axis(1, 0, 0, 1), axis(0, 1, 0, 2)};
+    } else if (type == "BallJoint" || type == "FreeJoint") {
+      // Euler angles (body-fixed XYZ) as OpenSim sets them; the speeds are the angular velocity
+      // of M in F in F's axes (and, for Free, the velocity of M's origin in F): Simbody's H is
+      // the identity there and its time derivative zero.
+      J.rotations = {axis(1, 0, 0, 0), axis(0, 1, 0, 1), axis(0, 0, 1, 2)};
+      if (type == "FreeJoint")
+        J.translations = {axis(1, 0, 0, 3), axis(0, 1, 0, 4), axis(0, 0, 1, 5)};
+      J.angular_speeds = true;
     } else if (type != "WeldJoint") {
       if (why_not) *why_not = "joint '" + j.name + "' is a " + type;
       return nullptr;
@@ -145,6 +153,12 @@ void TreeDynamics::solve(const double* q, const double* qd, const double* qdd,
       if (a.mobility == 0) w_mob0 += axis_F * m.rate;
       if (a.mobility >= 0 && a.mobility != 2) w_not_mob2 += axis_F * m.rate;
       if (m.value != 0) R_FM = R_FM * SimTK::Rotation(m.value, a.axis);
+    }
+    if (J.angular_speeds) {
+      const int* c = J.coordinates.data();
+      w = Vec3(qd[c[0]], qd[c[1]], qd[c[2]]);
+      dw = Vec3(qdd[c[0]], qdd[c[1]], qdd[c[2]]);
+      for (int k = 0; k < 3; ++k) S.pw[k] = Vec3(k == 0, k == 1, k == 2);
     }
     if (J.function_based) {
       // Simbody's FunctionBased mobilizer (OpenSim's CustomJoint) takes the rate of change of

@@ -16,7 +16,7 @@ namespace rtmsk::id::detail {
 class TreeDynamics {
  public:
   /// Null (with the reason in `why_not`) when the model has a joint this path does not handle
-  /// (BallJoint, FreeJoint, EllipsoidJoint, reversed joints): the caller then uses Simbody.
+  /// (EllipsoidJoint, reversed joints): the caller then uses Simbody.
   static std::unique_ptr<TreeDynamics> create(const model::Model& model, std::string* why_not);
 
   /// Sizes are checked by the caller; wrenches act on valid bodies. tau in coordinate order.
@@ -43,6 +43,7 @@ class TreeDynamics {
     std::vector<Axis> rotations, translations;
     std::vector<int> coordinates;  // model coordinate indices of this joint's mobilities
     bool function_based = false;   // a CustomJoint (Simbody FunctionBased): see solve()
+    bool angular_speeds = false;   // Ball/Free: the first three speeds are w_FM in F
   };
 
  private:

@@ -315,8 +315,9 @@ TEST(IdSolver, RecursivePassEqualsSimbodyForEveryJointType) {
 }
 
 // BallJoint and FreeJoint models load (Euler angles, as OpenSim; Simbody keeps an unused
-// quaternion slot), put the body where the coordinates say, and take Simbody's pass.
-TEST(IdSolver, BallAndFreeJointModelsUseSimbodysPass) {
+// quaternion slot), put the body where the coordinates say, and the recursive pass treats their
+// angular-velocity speeds as Simbody does.
+TEST(IdSolver, BallAndFreeJointsEqualSimbody) {
   const auto free = loadChain({{"FreeJoint", {"rx", "ry", "rz", "tx", "ty", "tz"}}}, false);
   SimTK::State s = free->defaultState();
   free->setQ(s, {0, 0, 0, 0.4, 1.1, -0.3});
@@ -325,14 +326,13 @@ TEST(IdSolver, BallAndFreeJointModelsUseSimbodysPass) {
   EXPECT_NEAR((p - SimTK::Vec3(0.4, 1.1, -0.3)).norm(), 0.0, 1e-12) << p;
   const auto model = loadChain({{"FreeJoint", {"f_rx", "f_ry", "f_rz", "f_tx", "f_ty", "f_tz"}},
                                 {"BallJoint", {"b_1", "b_2", "b_3"}},
-                                {"PinJoint", {"pin"}}});
+                                {"PinJoint", {"pin"}},
+                                {"BallJoint", {"b2_1", "b2_2", "b2_3"}}});
   InverseDynamics id(model);
-  EXPECT_FALSE(id.usesRecursivePass());
-  EXPECT_NE(id.simbodyReason().find("FreeJoint"), std::string::npos) << id.simbodyReason();
-  const size_t n = model->coordinates().size();
-  std::vector<double> q(n, 0.1), qd(n, 0.2), qdd(n, 0.3), tau(n);
-  EXPECT_EQ(id.solve(q, qd, qdd, {}, tau), Status::Ok);
-  for (double t : tau) EXPECT_TRUE(std::isfinite(t));
+  ASSERT_TRUE(id.usesRecursivePass()) << id.simbodyReason();
+  const auto [worst, scale] = compareEngines(model);
+  std::printf("ball/free chain: max |tau - Simbody| %.3g (largest tau %.3g)\n", worst, scale);
+  EXPECT_LE(worst, 1e-9 * scale);
 }
 
 }  // namespace

@@ -23,9 +23,9 @@ struct ExternalWrench {
 enum class Status { Ok, Rejected };
 
 /// How solve() computes: Auto uses rtmsk's own recursive Newton-Euler pass over the model's
-/// joints (no SimTK::State, ~5x faster) whenever every joint is of a kind it handles, and
-/// Simbody's calcResidualForceIgnoringConstraints otherwise (BallJoint, FreeJoint,
-/// EllipsoidJoint, reversed joints); Simbody forces the latter. Both give the same numbers.
+/// joints (no SimTK::State, ~8x faster) whenever every joint is of a kind it handles, and
+/// Simbody's calcResidualForceIgnoringConstraints otherwise (EllipsoidJoint, reversed
+/// joints); Simbody forces the latter. Both give the same numbers.
 enum class Engine { Auto, Simbody };
 
 /// Per-instance solver (owns its scratch state); the model is shared read-only.
