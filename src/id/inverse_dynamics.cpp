@@ -4,6 +4,7 @@
 
 #include <cmath>
 
+#include "rtmsk/model/function.h"
 #include "rtmsk/model/model.h"
 #include "tree_dynamics.h"
 
@@ -81,24 +82,59 @@ Status InverseDynamics::accelerations(const std::vector<double>& q, const std::v
   Impl& m = *impl_;
   const auto& coords = m.model->coordinates();
   const size_t n = coords.size();
-  if (!m.tree || generalized.size() != n) return Status::Rejected;
-  qdd.assign(n, 0.0);
-  std::vector<double> bias(n), col(n);
-  if (solve(q, qd, qdd, wrenches, bias) != Status::Ok) return Status::Rejected;
+  if (!m.tree || generalized.size() != n || q.size() != n || qd.size() != n)
+    return Status::Rejected;
+  // Couplers q_d = scale f(q_i): qdot_d = s qdot_i, qddot_d = s qddot_i + c with s = scale f',
+  // c = scale f'' qdot_i^2 (u = N v plus the curvature term). One independent coordinate that
+  // is itself free, as in the models OpenSim ships.
+  struct Coupling {
+    int dep, indep;
+    double s, c;
+  };
+  std::vector<Coupling> couplings;
+  std::vector<char> is_dependent(n, 0);
+  for (const model::CouplerInfo& k : m.model->couplers()) {
+    if (!k.enforced) continue;
+    const auto* f = dynamic_cast<const model::ScalarFunction*>(k.function.get());
+    if (k.independent.size() != 1 || !f) return Status::Rejected;
+    const int i = k.independent[0];
+    const double x = q[i];
+    couplings.push_back({k.dependent, i, k.scale * f->derivative(x, 1),
+                         k.scale * f->derivative(x, 2) * qd[i] * qd[i]});
+    is_dependent[k.dependent] = 1;
+  }
+  for (const Coupling& c : couplings)
+    if (is_dependent[c.indep] || coords[c.indep].locked || coords[c.indep].prescribed)
+      return Status::Rejected;
   std::vector<int> free;
   for (size_t i = 0; i < n; ++i)
-    if (!coords[i].locked && !coords[i].prescribed) free.push_back(static_cast<int>(i));
+    if (!coords[i].locked && !coords[i].prescribed && !is_dependent[i])
+      free.push_back(static_cast<int>(i));
   const size_t k = free.size();
-  // M restricted to the free coordinates, one unit acceleration at a time.
-  std::vector<double> M(k * k), rhs(k);
+  // N^T applied to a generalized-force vector, on the free coordinates.
+  auto project = [&](const std::vector<double>& f, size_t b) {
+    double v = f[free[b]];
+    for (const Coupling& c : couplings)
+      if (c.indep == free[b]) v += c.s * f[c.dep];
+    return v;
+  };
+  std::vector<double> bias(n), col(n), rhs(k), M(k * k);
+  qdd.assign(n, 0.0);
+  for (const Coupling& c : couplings) qdd[c.dep] = c.c;
+  if (solve(q, qd, qdd, wrenches, bias) != Status::Ok) return Status::Rejected;
+  std::vector<double> g(generalized);
+  for (size_t b = 0; b < k; ++b) rhs[b] = project(g, b) - project(bias, b);
+  // N^T M N, one unit free acceleration (and the dependents it drives) at a time.
   for (size_t a = 0; a < k; ++a) {
     qdd.assign(n, 0.0);
     qdd[free[a]] = 1.0;
+    for (const Coupling& c : couplings)
+      if (c.indep == free[a]) qdd[c.dep] = c.s;
     if (solve(q, qd, qdd, wrenches, col) != Status::Ok) return Status::Rejected;
-    for (size_t b = 0; b < k; ++b) M[b * k + a] = col[free[b]] - bias[free[b]];
-    rhs[a] = generalized[free[a]] - bias[free[a]];
+    for (size_t i = 0; i < n; ++i) col[i] -= bias[i];
+    for (size_t b = 0; b < k; ++b) M[b * k + a] = project(col, b);
   }
-  // Cholesky (M is symmetric positive definite for a valid tree).
+  // Cholesky (N^T M N is symmetric positive definite for a valid tree).
   for (size_t i = 0; i < k; ++i) {
     for (size_t j = 0; j <= i; ++j) {
       double sum = M[i * k + j];
@@ -123,6 +159,7 @@ Status InverseDynamics::accelerations(const std::vector<double>& q, const std::v
   }
   qdd.assign(n, 0.0);
   for (size_t a = 0; a < k; ++a) qdd[free[a]] = rhs[a];
+  for (const Coupling& c : couplings) qdd[c.dep] = c.s * qdd[c.indep] + c.c;
   return solve(q, qd, qdd, wrenches, col);
 }
 

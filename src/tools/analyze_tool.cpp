@@ -404,10 +404,10 @@ void runJointReaction(const io::XmlDocument& setup, const io::XmlElement& tool,
   id::InverseDynamics id(model);
   if (!id.usesRecursivePass())
     a.fail("JointReaction needs rtmsk's recursive dynamics pass: " + id.simbodyReason());
-  for (const auto& c : model->couplers())
-    if (c.enforced)
-      a.fail("JointReaction with CoordinateCouplerConstraints (here '" + c.name +
-             "') is not supported yet: its forward dynamics would ignore the coupling");
+  // Dependent coordinates' speeds from the couplers, so q, qd satisfy them (as OpenSim's
+  // assembled states do).
+  muscle::CouplerProjection couplers(*model);
+  std::vector<double> qd_coupled;
   const size_t nc = model->coordinates().size();
   SimTK::State s = model->defaultState();
   std::vector<id::ExternalWrench> wrenches;
@@ -450,7 +450,11 @@ void runJointReaction(const io::XmlDocument& setup, const io::XmlElement& tool,
       e.torque = torque;
       wrenches.push_back(e);
     }
-    if (id.accelerations(kin.q[ri], kin.qd[ri], wrenches, applied.generalized, qdd) !=
+    qd_coupled = kin.qd[ri];
+    std::vector<double> qdd_unused(nc, 0.0);
+    couplers.update(kin.q[ri].data());
+    couplers.completeDependentMotion(kin.q[ri].data(), qd_coupled.data(), qdd_unused.data());
+    if (id.accelerations(kin.q[ri], qd_coupled, wrenches, applied.generalized, qdd) !=
         id::Status::Ok)
       throw std::runtime_error("JointReaction: forward dynamics failed at t = " +
                                std::to_string(t));

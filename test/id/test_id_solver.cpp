@@ -15,6 +15,7 @@
 
 #include "rtmsk/id/inverse_dynamics.h"
 #include "rtmsk/io/data_path.h"
+#include "rtmsk/model/function.h"
 
 namespace {
 std::atomic<long> g_allocations{0};
@@ -333,6 +334,64 @@ TEST(IdSolver, BallAndFreeJointsEqualSimbody) {
   const auto [worst, scale] = compareEngines(model);
   std::printf("ball/free chain: max |tau - Simbody| %.3g (largest tau %.3g)\n", worst, scale);
   EXPECT_LE(worst, 1e-9 * scale);
+}
+
+// Forward dynamics with CoordinateCouplerConstraints (Rajagopal's patella): from applied forces
+// that have the same projection N^T g as the inverse dynamics of a coupled motion, the motion
+// comes back, dependent accelerations included.
+TEST(IdSolver, AccelerationsHoldTheCouplers) {
+  auto model =
+      Model::load(rtmsk::io::dataFile("opensim-models/Models/Rajagopal/Rajagopal2016.osim"));
+  InverseDynamics id(model);
+  const auto& coords = model->coordinates();
+  const size_t n = coords.size();
+  std::mt19937 rng(5);
+  std::uniform_real_distribution<double> u(-1, 1);
+  std::vector<double> q(n), qd(n), qdd(n), tau(n), back(n);
+  for (size_t i = 0; i < n; ++i) {
+    const double lo = std::max(coords[i].range_min, -1.0), hi = std::min(coords[i].range_max, 1.0);
+    q[i] = 0.5 * (lo + hi) + 0.3 * (hi - lo) * u(rng);
+    qd[i] = coords[i].locked ? 0.0 : u(rng);  // a lock holds its coordinate still
+    qdd[i] = coords[i].locked ? 0.0 : 5 * u(rng);
+  }
+  SimTK::State s = model->defaultState();
+  model->setQ(s, q);  // dependents from the couplers
+  q = model->getQ(s);
+  std::vector<double> g;
+  int coupled = 0;
+  for (const auto& k : model->couplers()) {
+    if (!k.enforced) continue;
+    ++coupled;
+    const auto* f = dynamic_cast<const rtmsk::model::ScalarFunction*>(k.function.get());
+    ASSERT_TRUE(f);
+    const int i = k.independent[0], d = k.dependent;
+    // Central differences of the coupler function, independent of the solver's derivatives.
+    const double h = 1e-5;
+    const double f0 = f->value(q[i]), fp = f->value(q[i] + h), fm = f->value(q[i] - h);
+    const double s1 = k.scale * (fp - fm) / (2 * h), s2 = k.scale * (fp - 2 * f0 + fm) / (h * h);
+    qd[d] = s1 * qd[i];
+    qdd[d] = s1 * qdd[i] + s2 * qd[i] * qd[i];
+  }
+  ASSERT_GE(coupled, 2);
+  ASSERT_EQ(id.solve(q, qd, qdd, {}, tau), Status::Ok);
+  // Move each dependent's generalized force onto its independent (same N^T g).
+  g = tau;
+  for (const auto& k : model->couplers()) {
+    if (!k.enforced) continue;
+    const auto* f = dynamic_cast<const rtmsk::model::ScalarFunction*>(k.function.get());
+    const double s1 = k.scale * f->derivative(q[k.independent[0]], 1);
+    g[k.independent[0]] += s1 * g[k.dependent];
+    g[k.dependent] = 0;
+  }
+  for (size_t i = 0; i < n; ++i)
+    if (coords[i].locked) g[i] = tau[i];  // locks absorb whatever they need anyway
+  ASSERT_EQ(id.accelerations(q, qd, {}, g, back), Status::Ok);
+  double worst = 0;
+  for (size_t i = 0; i < n; ++i)
+    if (!coords[i].locked) worst = std::max(worst, std::abs(back[i] - qdd[i]));
+  std::printf("coupled forward dynamics (Rajagopal, %d couplers): max |qdd - qdd'| %.3g\n", coupled,
+              worst);
+  EXPECT_LT(worst, 1e-4);
 }
 
 }  // namespace

@@ -56,8 +56,10 @@ class InverseDynamics {
   /// Forward dynamics through the same pass (offline use; allocates): the accelerations at which
   /// solve() would return `generalized` (the applied generalized forces, e.g. coordinate
   /// actuators), from the mass matrix of n + 1 passes. Locked and prescribed coordinates keep
-  /// zero acceleration (their lock takes up the rest); CoordinateCouplerConstraints are not
-  /// applied (callers reject coupled models). Afterwards jointLoad() describes that
+  /// zero acceleration (their lock takes up the rest); CoordinateCouplerConstraints of one free
+  /// independent coordinate hold (the dependent speeds in q, qd must already satisfy them;
+  /// solve() then reports the constraint's generalized force in the coupled coordinates).
+  /// Rejected for other couplers. Afterwards jointLoad() describes that
   /// motion. Rejected when the recursive pass is not used or the mass matrix is singular.
   Status accelerations(const std::vector<double>& q, const std::vector<double>& qd,
                        const std::vector<ExternalWrench>& wrenches,
