@@ -85,6 +85,32 @@ Errors compare(const io::Table& out, const io::Table& ref, double tolerance, con
   return e;
 }
 
+// Writes `xml` as dir/setup.xml and runs it with its outputs in dir/out (o.output_dir).
+bool runStaged(const std::string& dir, const std::string& xml, ToolOptions& o) {
+  std::ofstream(dir + "/setup.xml") << xml;
+  o.output_dir = dir + "/out";
+  std::ostringstream log;
+  o.log = &log;
+  const int rc = runTool(dir + "/setup.xml", o);
+  EXPECT_EQ(rc, 0) << log.str();
+  o.log = nullptr;
+  return rc == 0;
+}
+
+// A MuscleAnalysis' Length and MomentArm_<coord> files against OpenSim's (0.1 mm, 0.5 mm RMS).
+void compareMuscleAnalysis(const std::string& out_dir, const std::string& ref_dir,
+                           const std::string& tool_name, const std::vector<std::string>& coords) {
+  const std::string base = "/" + tool_name + "_MuscleAnalysis_";
+  compare(io::readStorage(out_dir + base + "Length.sto"),
+          io::readStorage(ref_dir + base + "Length.sto"), 1e-4,
+          (tool_name + " Length (m)").c_str());
+  for (const auto& c : coords) {
+    const std::string f = base + "MomentArm_" + c + ".sto";
+    compare(io::readStorage(out_dir + f), io::readStorage(ref_dir + f), 5e-4,
+            (tool_name + " MomentArm_" + c + " (m)").c_str());
+  }
+}
+
 TEST(AnalyzeTool, MuscleAnalysisGait2392MatchesOpenSim) {
   const std::string ref_dir = io::dataFile("opensim-generated/muscle_analysis_gait2392");
   const std::string in_dir =
@@ -95,20 +121,11 @@ TEST(AnalyzeTool, MuscleAnalysisGait2392MatchesOpenSim) {
   replaceAll(xml, ">subject01_walk1_Kinematics.sto<",
              ">" + in_dir + "/subject01_walk1_Kinematics.sto<");
   const std::string dir = tempDir("ma_gait2392");
-  const std::string setup = dir + "/setup.xml";
-  std::ofstream(setup) << xml;
   ToolOptions o;
-  o.output_dir = dir + "/out";
-  ASSERT_EQ(runTool(setup, o), 0);
-  const std::string base = "/gait2392_walk_MuscleAnalysis_";
-  compare(io::readStorage(o.output_dir + base + "Length.sto"),
-          io::readStorage(ref_dir + base + "Length.sto"), 1e-4, "gait2392 Length (m)");
-  for (const char* c :
-       {"hip_flexion_r", "hip_adduction_r", "knee_angle_r", "ankle_angle_r", "subtalar_angle_r"}) {
-    const std::string f = base + "MomentArm_" + c + ".sto";
-    compare(io::readStorage(o.output_dir + f), io::readStorage(ref_dir + f), 5e-4,
-            (std::string("gait2392 MomentArm_") + c + " (m)").c_str());
-  }
+  ASSERT_TRUE(runStaged(dir, xml, o));
+  compareMuscleAnalysis(
+      o.output_dir, ref_dir, "gait2392_walk",
+      {"hip_flexion_r", "hip_adduction_r", "knee_angle_r", "ankle_angle_r", "subtalar_angle_r"});
   fs::remove_all(dir);
 }
 
@@ -153,19 +170,9 @@ TEST(AnalyzeTool, MuscleAnalysisArm26WithWrappingMatchesOpenSim) {
   replaceAll(xml, ">arm26_InverseKinematics.mot<",
              ">" + in_dir + "/InverseKinematics/arm26_InverseKinematics.mot<");
   const std::string dir = tempDir("ma_arm26");
-  const std::string setup = dir + "/setup.xml";
-  std::ofstream(setup) << xml;
   ToolOptions o;
-  o.output_dir = dir + "/out";
-  ASSERT_EQ(runTool(setup, o), 0);
-  const std::string base = "/arm26_MuscleAnalysis_";
-  compare(io::readStorage(o.output_dir + base + "Length.sto"),
-          io::readStorage(ref_dir + base + "Length.sto"), 1e-4, "arm26 Length (m)");
-  for (const char* c : {"r_shoulder_elev", "r_elbow_flex"}) {
-    const std::string f = base + "MomentArm_" + c + ".sto";
-    compare(io::readStorage(o.output_dir + f), io::readStorage(ref_dir + f), 5e-4,
-            (std::string("arm26 MomentArm_") + c + " (m)").c_str());
-  }
+  ASSERT_TRUE(runStaged(dir, xml, o));
+  compareMuscleAnalysis(o.output_dir, ref_dir, "arm26", {"r_shoulder_elev", "r_elbow_flex"});
   fs::remove_all(dir);
 }
 
@@ -183,13 +190,9 @@ void runArm26StaticOptimization(const std::string& model_name, const std::string
   std::ofstream(dir + "/model.osim") << osim;
   std::string xml = readText(res + "/" + setup_name);
   replaceAll(xml, "arm26_InverseKinematics.mot", res + "/arm26_InverseKinematics.mot");
-  std::ofstream(dir + "/setup.xml") << xml;
   ToolOptions o;
-  o.output_dir = dir + "/out";
   o.model_file = dir + "/model.osim";
-  std::ostringstream log;
-  o.log = &log;
-  ASSERT_EQ(runTool(dir + "/setup.xml", o), 0) << log.str();
+  ASSERT_TRUE(runStaged(dir, xml, o));
   const std::string what = "arm26 SO as " + muscle_class;
   const Errors a = compare(
       io::readStorage(o.output_dir + "/" + tool_name + "_StaticOptimization_activation.sto"),
@@ -256,13 +259,9 @@ TEST(AnalyzeTool, StaticOptimizationArm26TutorialMatchesOpenSim) {
                in_dir + "/InverseKinematics/arm26_InverseKinematics.mot");
     if (!physiological)
       replaceAll(xml, "<use_muscle_physiology> true", "<use_muscle_physiology> false");
-    std::ofstream(dir + "/setup.xml") << xml;
     ToolOptions o;
-    o.output_dir = dir + "/out";
     o.model_file = dir + "/model.osim";
-    std::ostringstream log;
-    o.log = &log;
-    ASSERT_EQ(runTool(dir + "/setup.xml", o), 0) << log.str();
+    ASSERT_TRUE(runStaged(dir, xml, o));
     const std::string what =
         std::string("arm26 tutorial SO ") + (physiological ? "physiological" : "nonphysiological");
     compare(io::readStorage(o.output_dir + "/arm26_StaticOptimization_activation.sto"),
@@ -280,17 +279,6 @@ TEST(AnalyzeTool, StaticOptimizationArm26TutorialMatchesOpenSim) {
 // actuators follow. The activation file then has exactly those columns, and per coordinate the
 // actuators' forces add up to the inverse-dynamics torque: checked against OpenSim's own ID
 // output for the same kinematics and 6 Hz filter (std_arm26_InverseDynamics.sto, its 1e-2 RMS).
-// Writes `xml` as dir/setup.xml and runs it with its outputs in dir/out (o.output_dir).
-bool runStaged(const std::string& dir, const std::string& xml, ToolOptions& o) {
-  std::ofstream(dir + "/setup.xml") << xml;
-  o.output_dir = dir + "/out";
-  std::ostringstream log;
-  o.log = &log;
-  const int rc = runTool(dir + "/setup.xml", o);
-  EXPECT_EQ(rc, 0) << log.str();
-  o.log = nullptr;
-  return rc == 0;
-}
 
 TEST(AnalyzeTool, StaticOptimizationWithoutModelForceSetUsesCoordinateActuators) {
   const std::string res = io::dataFile("opensim-core/Applications/Analyze/tests/resources");
