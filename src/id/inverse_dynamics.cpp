@@ -65,11 +65,9 @@ const CoordinateForces& InverseDynamics::coordinateForces() const {
 int InverseDynamics::excludeForces(const std::vector<std::string>& names) {
   return impl_->coordinate_forces.exclude(names);
 }
-bool InverseDynamics::jointLoad(int body, SimTK::Transform& X_GB, SimTK::Vec3& torque,
-                                SimTK::Vec3& force) const {
+bool InverseDynamics::jointLoad(int body, SimTK::Vec3& torque, SimTK::Vec3& force) const {
   const Impl& m = *impl_;
   if (!m.tree || body <= 0 || body >= static_cast<int>(m.model->bodies().size())) return false;
-  X_GB = SimTK::Transform(m.tree->rotation(body), m.tree->origin(body));
   torque = m.tree->jointTorque(body);
   force = m.tree->jointForce(body);
   return true;
@@ -122,8 +120,7 @@ Status InverseDynamics::accelerations(const std::vector<double>& q, const std::v
   qdd.assign(n, 0.0);
   for (const Coupling& c : couplings) qdd[c.dep] = c.c;
   if (solve(q, qd, qdd, wrenches, bias) != Status::Ok) return Status::Rejected;
-  std::vector<double> g(generalized);
-  for (size_t b = 0; b < k; ++b) rhs[b] = project(g, b) - project(bias, b);
+  for (size_t b = 0; b < k; ++b) rhs[b] = project(generalized, b) - project(bias, b);
   // N^T M N, one unit free acceleration (and the dependents it drives) at a time.
   for (size_t a = 0; a < k; ++a) {
     qdd.assign(n, 0.0);

@@ -23,10 +23,8 @@ class TreeDynamics {
   void solve(const double* q, const double* qd, const double* qdd,
              const std::vector<ExternalWrench>& wrenches, double* tau);
 
-  /// After solve(): body b's rotation and origin in ground, and the spatial force its parent
-  /// applies on it (and its subtree) through the joint: torque about the body origin and force.
-  const SimTK::Rotation& rotation(int b) const { return bodies_[b].R; }
-  const SimTK::Vec3& origin(int b) const { return bodies_[b].p; }
+  /// After solve(): the spatial force body b's parent applies on it (and its subtree) through
+  /// the joint: torque about the body origin and force.
   const SimTK::Vec3& jointTorque(int b) const { return bodies_[b].torque; }
   const SimTK::Vec3& jointForce(int b) const { return bodies_[b].force; }
 

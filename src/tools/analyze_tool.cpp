@@ -404,10 +404,6 @@ void runJointReaction(const io::XmlDocument& setup, const io::XmlElement& tool,
   id::InverseDynamics id(model);
   if (!id.usesRecursivePass())
     a.fail("JointReaction needs rtmsk's recursive dynamics pass: " + id.simbodyReason());
-  // Dependent coordinates' speeds from the couplers, so q, qd satisfy them (as OpenSim's
-  // assembled states do).
-  muscle::CouplerProjection couplers(*model);
-  std::vector<double> qd_coupled;
   const size_t nc = model->coordinates().size();
   SimTK::State s = model->defaultState();
   std::vector<id::ExternalWrench> wrenches;
@@ -450,43 +446,27 @@ void runJointReaction(const io::XmlDocument& setup, const io::XmlElement& tool,
       e.torque = torque;
       wrenches.push_back(e);
     }
-    qd_coupled = kin.qd[ri];
-    std::vector<double> qdd_unused(nc, 0.0);
-    couplers.update(kin.q[ri].data());
-    couplers.completeDependentMotion(kin.q[ri].data(), qd_coupled.data(), qdd_unused.data());
-    if (id.accelerations(kin.q[ri], qd_coupled, wrenches, applied.generalized, qdd) !=
+    // prepareKinematics made q, qd satisfy the couplers, as accelerations() needs.
+    if (id.accelerations(kin.q[ri], kin.qd[ri], wrenches, applied.generalized, qdd) !=
         id::Status::Ok)
       throw std::runtime_error("JointReaction: forward dynamics failed at t = " +
                                std::to_string(t));
     size_t c = 0;
     for (const Key& k : keys) {
       const model::JointInfo& ji = model->joints()[k.joint];
-      SimTK::Transform X_GB;
       SimTK::Vec3 torque, force;
-      id.jointLoad(ji.child_body, X_GB, torque, force);
+      id.jointLoad(ji.child_body, torque, force);
       // The load the parent puts on the child's subtree, about the child origin: move it to
       // the joint frame of the body it acts on (and negate it for the parent).
-      SimTK::Vec3 point;
-      if (k.on_child) {
-        point = X_GB * ji.X_BM.p();
-      } else {
-        SimTK::Transform X_GP;
-        if (ji.parent_body == 0) {
-          X_GP = SimTK::Transform();
-        } else {
-          SimTK::Vec3 tp, fp;
-          id.jointLoad(ji.parent_body, X_GP, tp, fp);
-        }
-        point = X_GP * ji.X_PF.p();
+      const SimTK::Transform X_GB = model->bodyPose(s, ji.child_body);
+      SimTK::Vec3 point = X_GB * ji.X_BM.p();
+      if (!k.on_child) {
+        point = model->bodyPose(s, ji.parent_body) * ji.X_PF.p();
         force = -force;
         torque = -torque;
       }
       const SimTK::Vec3 moment = torque + (X_GB.p() - point) % force;
-      SimTK::Transform X_GE;
-      if (k.frame != 0) {
-        SimTK::Vec3 tp, fp;
-        id.jointLoad(k.frame, X_GE, tp, fp);
-      }
+      const SimTK::Transform X_GE = model->bodyPose(s, k.frame);
       const SimTK::Vec3 f_E = ~X_GE.R() * force, m_E = ~X_GE.R() * moment, p_E = ~X_GE * point;
       for (const SimTK::Vec3* v : {&f_E, &m_E, &p_E})
         for (int d = 0; d < 3; ++d) row[c++] = (*v)[d];

@@ -64,10 +64,10 @@ class InverseDynamics {
   Status accelerations(const std::vector<double>& q, const std::vector<double>& qd,
                        const std::vector<ExternalWrench>& wrenches,
                        const std::vector<double>& generalized, std::vector<double>& qdd);
-  /// After a solve() (or accelerations()) with the recursive pass: body b's pose in ground and the
-  /// spatial force its parent applies on it and its subtree through their joint (torque about the
-  /// body origin, force; ground axes), as Simbody's mobilizer reaction. False otherwise.
-  bool jointLoad(int body, SimTK::Transform& X_GB, SimTK::Vec3& torque, SimTK::Vec3& force) const;
+  /// After a solve() (or accelerations()) with the recursive pass: the spatial force body b's
+  /// parent applies on it and its subtree through their joint (torque about the body origin,
+  /// force; ground axes), as Simbody's mobilizer reaction. False otherwise.
+  bool jointLoad(int body, SimTK::Vec3& torque, SimTK::Vec3& force) const;
 
  private:
   struct Impl;
