@@ -19,11 +19,6 @@ double step(double y0, double y1, double x0, double x1, double x) {
   return y0 + (y1 - y0) * t * t * t * (10 - 15 * t + 6 * t * t);
 }
 
-bool applies(const io::XmlElement& e) {
-  if (e.property("appliesForce")) return e.getBoolOr("appliesForce", true);
-  return !e.getBoolOr("isDisabled", false);
-}
-
 }  // namespace
 
 CoordinateForces::CoordinateForces(const model::Model& model) {
@@ -33,7 +28,7 @@ CoordinateForces::CoordinateForces(const model::Model& model) {
   if (!objects) return;
   for (const io::XmlElement& e : objects->children) {
     const bool limit = e.tag == "CoordinateLimitForce";
-    if ((!limit && e.tag != "SpringGeneralizedForce") || !applies(e)) continue;
+    if ((!limit && e.tag != "SpringGeneralizedForce") || !e.appliesForce()) continue;
     Force f;
     f.name = e.name();
     f.type = e.tag;

@@ -25,11 +25,7 @@ ExternalForceSpec readForce(const XmlElement& e) {
   f.point_identifier = e.getStringOr("point_identifier", "");
   f.torque_identifier = e.getStringOr("torque_identifier", "");
   f.data_source_name = e.getStringOr("data_source_name", "");
-  if (e.property("appliesForce")) {
-    f.applies_force = e.getBoolOr("appliesForce", true);
-  } else {
-    f.applies_force = !e.getBoolOr("isDisabled", false);
-  }
+  f.applies_force = e.appliesForce();
   if (f.force_identifier.empty() && f.torque_identifier.empty()) {
     e.fail("ExternalForce needs a force_identifier or a torque_identifier");
   }

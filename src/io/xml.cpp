@@ -266,6 +266,11 @@ double XmlElement::asDouble() const {
   return v;
 }
 
+bool XmlElement::appliesForce() const {
+  if (property("appliesForce")) return getBoolOr("appliesForce", true);
+  return !getBoolOr("isDisabled", false);
+}
+
 std::string XmlElement::where() const {
   std::string s = file + ":" + std::to_string(line) + ": <" + tag;
   auto it = attributes.find("name");

@@ -84,8 +84,7 @@ struct StaticOptimizer::Impl {
       } else if (e.tag == "CoordinateLimitForce" || e.tag == "SpringGeneralizedForce") {
         // Passive coordinate forces act in the inverse dynamics this matches (id::
         // CoordinateForces), as in OpenSim's forward dynamics; they are output columns only.
-        const bool on = e.property("appliesForce") ? e.getBoolOr("appliesForce", true)
-                                                   : !e.getBoolOr("isDisabled", false);
+        const bool on = e.appliesForce();
         if (on) read_order.push_back({2, -1, e.name(), e.tag});
       } else {
         warnings.push_back(e.where() + e.tag +

@@ -68,6 +68,9 @@ struct XmlElement {
 
   /// "file:line: <tag name="..">: " prefix for error messages.
   std::string where() const;
+
+  /// Whether a Force object applies: <appliesForce> (4.x), else not <isDisabled> (older files).
+  bool appliesForce() const;
   [[noreturn]] void fail(const std::string& message) const;
 };
 
