@@ -105,6 +105,23 @@ bool readActuator(const io::XmlElement& e, const io::XmlElement* defaults, const
   return applies;
 }
 
+namespace {
+
+// A PointActuator's force (and its point) or a TorqueActuator's torque on bodyA when it
+// exerts `force`, in ground; X_GA is bodyA's pose.
+SimTK::Vec3 pointActuatorForce(const ActuatorSpec& a, const SimTK::Transform& X_GA, double force,
+                               SimTK::Vec3& p_G) {
+  p_G = a.point_is_global ? a.point : X_GA * a.point;
+  return force * (a.force_is_global ? a.direction : X_GA.R() * a.direction);
+}
+
+SimTK::Vec3 torqueActuatorTorque(const ActuatorSpec& a, const SimTK::Transform& X_GA,
+                                 double force) {
+  return force * (a.torque_is_global ? a.direction : X_GA.R() * a.direction);
+}
+
+}  // namespace
+
 void unitGeneralizedForce(const ActuatorSpec& a, const model::Model& m, const SimTK::State& s,
                           SimTK::Vector_<SimTK::SpatialVec>& body_forces,
                           SimTK::Vector& mobility_forces, double* out) {
@@ -118,13 +135,11 @@ void unitGeneralizedForce(const ActuatorSpec& a, const model::Model& m, const Si
   const auto& bodies = m.bodies();
   const SimTK::Transform X_GA = m.bodyPose(s, a.body);
   if (a.kind == ActuatorKind::Point) {
-    const SimTK::Vec3 f =
-        a.optimal_force * (a.force_is_global ? a.direction : X_GA.R() * a.direction);
-    const SimTK::Vec3 p_G = a.point_is_global ? a.point : X_GA * a.point;
+    SimTK::Vec3 p_G;
+    const SimTK::Vec3 f = pointActuatorForce(a, X_GA, a.optimal_force, p_G);
     body_forces[bodies[a.body].mobod] += SimTK::SpatialVec((p_G - X_GA.p()) % f, f);
   } else {
-    const SimTK::Vec3 t =
-        a.optimal_force * (a.torque_is_global ? a.direction : X_GA.R() * a.direction);
+    const SimTK::Vec3 t = torqueActuatorTorque(a, X_GA, a.optimal_force);
     body_forces[bodies[a.body].mobod] += SimTK::SpatialVec(t, SimTK::Vec3(0));
     if (a.body_b >= 0) body_forces[bodies[a.body_b].mobod] -= SimTK::SpatialVec(t, SimTK::Vec3(0));
   }
@@ -140,11 +155,12 @@ void actuatorLoads(const ActuatorSpec& a, const model::Model& m, const SimTK::St
   }
   const SimTK::Transform X_GA = m.bodyPose(s, a.body);
   if (a.kind == ActuatorKind::Point) {
-    const SimTK::Vec3 f = force * (a.force_is_global ? a.direction : X_GA.R() * a.direction);
-    out.forces.push_back({a.body, a.point_is_global ? a.point : X_GA * a.point, f});
+    SimTK::Vec3 p_G;
+    const SimTK::Vec3 f = pointActuatorForce(a, X_GA, force, p_G);
+    out.forces.push_back({a.body, p_G, f});
     return;
   }
-  const SimTK::Vec3 t = force * (a.torque_is_global ? a.direction : X_GA.R() * a.direction);
+  const SimTK::Vec3 t = torqueActuatorTorque(a, X_GA, force);
   out.torques.emplace_back(a.body, t);
   if (a.body_b >= 0) out.torques.emplace_back(a.body_b, -t);
 }
