@@ -51,6 +51,10 @@ id_node:
   grf_shear: estimated            # estimated: total GRF from whole-body dynamics, split by the insoles; none: the insole force only
   root_translation: auto          # auto: from the stance foot when the kinematics leave the root translations at rest (IMU IK); stance: always; kinematics: never
   grf_measured_normal: false      # estimated shear: keep each insole's normal force as the vertical part
+  grf_split: moment               # estimated shear: moment: shares where the whole-body COP lies between the insoles' COPs; normals: by the normal forces
+  grf_cop_shift: 0.5              # 0..1 of the whole-body COP residual every COP moves by (0: the insoles' COPs)
+  grf_cop_sigma: 0.03             # m, the whole-body COP's uncertainty in the moment split
+  grf_ratio_sigma: 0.3            # the normal forces' ratio's uncertainty in the moment split
   insole_min_force: 20.0          # N: below, an insole carries nothing and its COP is ignored (swing)
   insole_filter: false            # low-pass of force and COP (local polynomial) with a stated delay
   insole_rate: 100.0              # Hz, the insoles' sample rate (OpenGo)

@@ -66,6 +66,7 @@
   <!-- id_node's ground reactions (README "Ground reactions from insoles"); empty: config value -->
   <arg name="grf_direction" default=""/>       <!-- ground | foot -->
   <arg name="grf_shear" default=""/>           <!-- estimated | none -->
+  <arg name="grf_split" default=""/>           <!-- moment | normals -->
   <!-- so_node ~joint_reactions (README "Joint reaction loads live"): true, false or [joint, ...] -->
   <arg name="joint_reactions" default=""/>
   <!-- sim -->
@@ -109,6 +110,8 @@
          name="rtmsk_grf_direction" value="$(arg grf_direction_must_be_ground_or_foot)"/>
   <param unless="$(eval arg('grf_shear') in ['', 'estimated', 'none'])"
          name="rtmsk_grf_shear" value="$(arg grf_shear_must_be_estimated_or_none)"/>
+  <param unless="$(eval arg('grf_split') in ['', 'moment', 'normals'])"
+         name="rtmsk_grf_split" value="$(arg grf_split_must_be_moment_or_normals)"/>
   <param unless="$(eval arg('setup') in ['full_chain', 'lower_body', 'upper_body_ar'])"
          name="rtmsk_setup" value="$(arg setup_must_be_full_chain_lower_body_or_upper_body_ar)"/>
   <param unless="$(eval arg('wrench_source') in ['insoles', 'forceplates'])"
@@ -183,6 +186,7 @@
     <arg name="wrench_source" value="$(arg wrench_source)"/>
     <arg name="grf_direction" value="$(arg grf_direction)"/>
     <arg name="grf_shear" value="$(arg grf_shear)"/>
+    <arg name="grf_split" value="$(arg grf_split)"/>
     <arg name="joint_reactions" value="$(arg joint_reactions)"/>
     <arg name="missing_timeout" value="$(arg missing_timeout)"/>
     <arg name="wrench_timeout" value="$(arg wrench_timeout)"/>

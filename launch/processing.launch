@@ -21,6 +21,7 @@
   <arg name="wrench_source" default=""/>      <!-- id_node ~wrench_source: insoles | forceplates -->
   <arg name="grf_direction" default=""/>      <!-- id_node ~grf_direction: ground | foot -->
   <arg name="grf_shear" default=""/>          <!-- id_node ~grf_shear: estimated | none -->
+  <arg name="grf_split" default=""/>          <!-- id_node ~grf_split: moment | normals -->
   <arg name="joint_reactions" default=""/>    <!-- so_node ~joint_reactions: true | false | [joints] -->
   <arg name="missing_timeout" default=""/>    <!-- s, ik_node ~missing_timeout -->
   <arg name="wrench_timeout" default=""/>     <!-- s, id_node ~wrench_timeout -->
@@ -47,6 +48,7 @@
       <param if="$(eval arg('grf_direction') != '')" name="grf_direction"
              value="$(arg grf_direction)"/>
       <param if="$(eval arg('grf_shear') != '')" name="grf_shear" value="$(arg grf_shear)"/>
+      <param if="$(eval arg('grf_split') != '')" name="grf_split" value="$(arg grf_split)"/>
       <param name="tf_prefix" value="$(arg tf_prefix)"/>
       <param if="$(eval arg('wrench_timeout') != '')" name="wrench_timeout"
              value="$(arg wrench_timeout)"/>

@@ -1,6 +1,9 @@
 #include "rtmsk/id/ground_reaction.h"
 
+#include <Eigen/Cholesky>
+#include <Eigen/Core>
 #include <algorithm>
+#include <array>
 #include <cmath>
 
 namespace rtmsk::id {
@@ -89,6 +92,84 @@ Status WholeBodyDynamics::compute(const std::vector<double>& q, const std::vecto
   return Status::Ok;
 }
 
+bool wholeBodyCop(const GroundWrench& total, const SimTK::Vec3& up, double height,
+                  double min_vertical, SimTK::Vec3& cop) {
+  // c = c0 + height up with c0 horizontal and M - c x F parallel to up: the horizontal part of
+  // M - height up x F equals F_v (c0 x up), so c0 = up x (M - height up x F) / F_v.
+  const double vertical = ~up * total.force;
+  if (!(vertical >= min_vertical) || !(vertical > 0)) return false;
+  const SimTK::Vec3 c0 = up % (total.moment - height * (up % total.force)) / vertical;
+  cop = c0 - (~up * c0) * up + height * up;
+  return std::isfinite(cop[0]) && std::isfinite(cop[1]) && std::isfinite(cop[2]);
+}
+
+namespace {
+
+constexpr int kMaxMomentFeet = 8;  // more loaded contacts than this: shares by the normals
+using Shares = std::array<double, kMaxMomentFeet>;
+
+SimTK::Vec3 horizontalOf(const SimTK::Vec3& v, const SimTK::Vec3& up) { return v - (~up * v) * up; }
+
+/// lambda over the loaded feet `idx` (count n) minimising the SplitOptions::cop_sigma /
+/// ratio_sigma blend: KKT of the equality-constrained least squares, negatives clamped and the
+/// rest renormalised (exact for two feet). `lambda` holds the ratios r on entry.
+void blendShares(const std::vector<FootContact>& feet, const std::array<int, kMaxMomentFeet>& idx,
+                 int n, const SimTK::Vec3& cop, const SimTK::Vec3& up, const SplitOptions& o,
+                 Shares& lambda) {
+  using Square =
+      Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, 0, kMaxMomentFeet, kMaxMomentFeet>;
+  using Column = Eigen::Matrix<double, Eigen::Dynamic, 1, 0, kMaxMomentFeet, 1>;
+  const double wc = 1.0 / (o.cop_sigma * o.cop_sigma), wr = 1.0 / (o.ratio_sigma * o.ratio_sigma);
+  Square H(n, n);
+  Column b(n), ones = Column::Ones(n);
+  for (int i = 0; i < n; ++i) {
+    const SimTK::Vec3 ai = horizontalOf(feet[idx[i]].cop - cop, up);
+    for (int j = 0; j < n; ++j) {
+      const SimTK::Vec3 aj = horizontalOf(feet[idx[j]].cop - cop, up);
+      H(i, j) = wc * (~ai * aj) + (i == j ? wr : 0.0);
+    }
+    b(i) = wr * lambda[idx[i]];
+  }
+  const Eigen::LLT<Square> llt(H);
+  const Column hb = llt.solve(b), h1 = llt.solve(ones);
+  const double mu = (ones.dot(hb) - 1.0) / ones.dot(h1);
+  const Column x = hb - mu * h1;
+  double total = 0;
+  for (int i = 0; i < n; ++i) total += std::max(0.0, x(i));
+  if (!(total > 0) || !x.allFinite()) return;  // keep the ratios
+  for (int i = 0; i < n; ++i) lambda[idx[i]] = std::max(0.0, x(i)) / total;
+}
+
+/// Each foot's share of the total (sum 1 over loaded feet), and the whole-body COP residual
+/// `shift` (m, horizontal) every COP is moved by (zero unless SplitShares::Moment found it).
+void computeShares(const GroundWrench& total, const SimTK::Vec3& up,
+                   const std::vector<FootContact>& feet, const SplitOptions& o, double sum,
+                   Shares& lambda, SimTK::Vec3& shift) {
+  shift = SimTK::Vec3(0);
+  std::array<int, kMaxMomentFeet> idx{};
+  int n = 0;
+  double height = 0;
+  for (size_t i = 0; i < feet.size(); ++i) {
+    const double r = std::max(0.0, feet[i].normal_force) / sum;
+    if (i < lambda.size()) lambda[i] = r;
+    if (r > 0 && n < kMaxMomentFeet) idx[n++] = static_cast<int>(i);
+    height += r * (~up * feet[i].cop);
+  }
+  if (o.shares != SplitShares::Moment || feet.size() > lambda.size()) return;
+  SimTK::Vec3 cop;
+  if (!wholeBodyCop(total, up, height, o.min_normal_force, cop)) return;
+  if (n > 1) blendShares(feet, idx, n, cop, up, o, lambda);
+  if (!(o.cop_shift > 0)) return;
+  SimTK::Vec3 mean(0);
+  for (int i = 0; i < n; ++i) mean += lambda[idx[i]] * feet[idx[i]].cop;
+  shift = horizontalOf(cop - mean, up);
+  const double length = shift.norm();
+  if (length > o.max_cop_shift) shift *= o.max_cop_shift / length;
+  shift *= std::min(1.0, o.cop_shift);
+}
+
+}  // namespace
+
 void splitGroundReaction(const GroundWrench& total, const SimTK::Vec3& mass_center,
                          const SimTK::Vec3& up, const std::vector<FootContact>& feet,
                          const SplitOptions& options, std::vector<ExternalWrench>& out) {
@@ -96,39 +177,45 @@ void splitGroundReaction(const GroundWrench& total, const SimTK::Vec3& mass_cent
   double sum = 0;
   for (const FootContact& f : feet) sum += std::max(0.0, f.normal_force);
   const bool loaded = sum >= options.min_normal_force && sum > 0;
+  for (size_t i = 0; i < feet.size(); ++i) {
+    out[i].body = feet[i].body;
+    out[i].point = feet[i].cop;
+    out[i].torque = out[i].force = SimTK::Vec3(0);
+  }
+  if (!loaded) return;
+  Shares lambda{};
+  SimTK::Vec3 shift;
+  computeShares(total, up, feet, options, sum, lambda, shift);
+  const auto share = [&](size_t i) {
+    return i < lambda.size() ? lambda[i] : std::max(0.0, feet[i].normal_force) / sum;
+  };
   // The floor pushes and cannot pull: a total pointing down (an acceleration estimate beyond
   // free fall) gives the feet no vertical share.
   const double vertical = std::max(0.0, ~up * total.force);
-  const SimTK::Vec3 horizontal = total.force - (~up * total.force) * up;
+  const SimTK::Vec3 horizontal = horizontalOf(total.force, up);
   // Each foot's horizontal force as if its reaction pointed from its COP at the mass centre;
-  // what these leave of the total's horizontal part is shared like the normal forces.
+  // what these leave of the total's horizontal part is shared like the vertical.
   SimTK::Vec3 guessed(0);
   for (size_t i = 0; i < feet.size(); ++i) {
+    if (!(share(i) > 0)) continue;
     ExternalWrench& w = out[i];
-    w.body = feet[i].body;
-    w.point = feet[i].cop;
-    w.torque = w.force = SimTK::Vec3(0);
-    if (!loaded) continue;
-    const SimTK::Vec3 d = mass_center - feet[i].cop;
+    w.point += shift;
+    const double v =
+        options.measured_normal ? std::max(0.0, feet[i].normal_force) : share(i) * vertical;
+    w.force = v * up;
+    const SimTK::Vec3 d = mass_center - w.point;
     const double height = ~up * d;
-    if (height > options.min_mass_center_height)
-      w.force = std::max(0.0, feet[i].normal_force) * (d - height * up) / height;
-    guessed += w.force;
+    if (height > options.min_mass_center_height) w.force += v * horizontalOf(d, up) / height;
+    guessed += horizontalOf(w.force, up);
   }
-  if (!loaded) return;
   SimTK::Vec3 moment_of_forces(0);
   for (size_t i = 0; i < feet.size(); ++i) {
-    ExternalWrench& w = out[i];
-    const double normal = std::max(0.0, feet[i].normal_force);
-    const double share = normal / sum;
-    w.force +=
-        share * (horizontal - guessed) + (options.measured_normal ? normal : share * vertical) * up;
-    moment_of_forces += w.point % w.force;
+    out[i].force += share(i) * (horizontal - guessed);
+    moment_of_forces += out[i].point % out[i].force;
   }
   // The vertical part of what the COP forces leave of the total moment: the free moment.
   const SimTK::Vec3 free_vertical = (~up * (total.moment - moment_of_forces)) * up;
-  for (size_t i = 0; i < feet.size(); ++i)
-    out[i].torque = (std::max(0.0, feet[i].normal_force) / sum) * free_vertical;
+  for (size_t i = 0; i < feet.size(); ++i) out[i].torque = share(i) * free_vertical;
 }
 
 GroundWrench totalOf(const std::vector<ExternalWrench>& wrenches) {

@@ -16,6 +16,12 @@ GrfShear parseGrfShear(const std::string& text) {
   throw std::invalid_argument("grf_shear '" + text + "': expected estimated or none");
 }
 
+SplitShares parseGrfSplit(const std::string& text) {
+  if (text == "moment") return SplitShares::Moment;
+  if (text == "normals") return SplitShares::Normals;
+  throw std::invalid_argument("grf_split '" + text + "': expected moment or normals");
+}
+
 InsoleLoads::InsoleLoads(std::shared_ptr<const model::Model> model,
                          const InsoleLoadOptions& options)
     : model_(std::move(model)), options_(options) {

@@ -66,6 +66,16 @@ IdNodeParams IdNodeParams::load(ros::NodeHandle& pnh) {
   pnh.param("insole_min_force", p.loads.min_force, p.loads.min_force);
   p.loads.split.min_normal_force = p.loads.min_force;
   pnh.param("grf_measured_normal", p.loads.split.measured_normal, false);
+  pnh.param("grf_split", p.grf_split, p.grf_split);
+  p.loads.split.shares = id::parseGrfSplit(p.grf_split);
+  id::SplitOptions& split = p.loads.split;
+  pnh.param("grf_cop_shift", split.cop_shift, split.cop_shift);
+  pnh.param("grf_cop_sigma", split.cop_sigma, split.cop_sigma);
+  pnh.param("grf_ratio_sigma", split.ratio_sigma, split.ratio_sigma);
+  if (!(split.cop_shift >= 0 && split.cop_shift <= 1) || !(split.cop_sigma > 0) ||
+      !(split.ratio_sigma > 0))
+    throw std::invalid_argument(
+        "id_node: ~grf_cop_shift must lie in [0, 1], ~grf_cop_sigma and ~grf_ratio_sigma > 0");
   pnh.param("root_translation", p.root_translation, p.root_translation);
   pnh.param("wrench_source", p.wrench_source, p.wrench_source);
   if (p.wrench_source != "insoles" && p.wrench_source != "forceplates")

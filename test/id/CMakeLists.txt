@@ -11,7 +11,7 @@ rtmsk_add_gtest(test_id_coordinate_forces
   LIBS rtmsk_id)
 rtmsk_add_gtest(test_id_ground_reaction
   SOURCES test_ground_reaction.cpp
-  LIBS rtmsk_id rtmsk_filter rtmsk_sync)
+  LIBS rtmsk_id rtmsk_filter rtmsk_sync rtmsk_sim)
 # The root translation from a pelvis accelerometer synthesized on OpenSim's walking motion.
 rtmsk_add_gtest(test_id_root_accelerometer
   SOURCES test_root_accelerometer.cpp

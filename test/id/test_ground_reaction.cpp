@@ -17,6 +17,9 @@
 #include "rtmsk/id/root_translation.h"
 #include "rtmsk/io/data_path.h"
 #include "rtmsk/io/table.h"
+#include "rtmsk/sensors/insole_frame.h"
+#include "rtmsk/sim/insole_error_model.h"
+#include "rtmsk/sim/insole_synthesizer.h"
 #include "rtmsk/sync/lag_estimator.h"
 #include "walking_trial.h"
 
@@ -45,6 +48,15 @@ const rtmsk::model::JointInfo* rootJoint(const Model& m) {
   for (const auto& j : m.joints())
     if (j.parent_body == 0 && j.coordinates.size() == 6) return &j;
   return nullptr;
+}
+
+/// The published chain's split (shares by the normal forces, the insoles' COPs): the rule the
+/// root-translation tables of the README are measured with.
+rtmsk::id::SplitOptions normalsSplit() {
+  rtmsk::id::SplitOptions o;
+  o.shares = rtmsk::id::SplitShares::Normals;
+  o.cop_shift = 0.0;
+  return o;
 }
 
 TEST(GroundReaction, TotalWrenchIsWhatTheFloatingBaseNeeds) {
@@ -116,7 +128,7 @@ TEST(GroundReaction, SplitKeepsTheTotalAndFollowsTheNormalForces) {
   total.moment = cop_r % (0.25 * total.force) + cop_l % (0.75 * total.force) + Vec3(0, 6, 0);
   std::vector<FootContact> feet{{5, 100.0, cop_r}, {9, 300.0, cop_l}};
   std::vector<ExternalWrench> out;
-  rtmsk::id::SplitOptions options;
+  rtmsk::id::SplitOptions options = normalsSplit();
   rtmsk::id::splitGroundReaction(total, com, up, feet, options, out);
   ASSERT_EQ(out.size(), 2u);
   EXPECT_EQ(out[0].body, 5);
@@ -128,11 +140,42 @@ TEST(GroundReaction, SplitKeepsTheTotalAndFollowsTheNormalForces) {
   EXPECT_NEAR((back.force - total.force).norm(), 0, 1e-12);
   EXPECT_NEAR(back.moment[1], total.moment[1], 1e-12);
   // Double support: the trailing (right, behind the mass centre) foot pushes forward and the
-  // leading one brakes, by the COP -> mass centre directions: guesses +30 N and -90 N in x,
-  // and the +140 N they leave of the total's 80 N x shared 1:3.
-  EXPECT_NEAR(out[0].force[0], 30.0 + 0.25 * 140.0, 1e-12);
-  EXPECT_NEAR(out[1].force[0], -90.0 + 0.75 * 140.0, 1e-12);
+  // leading one brakes, by the COP -> mass centre directions of their vertical forces (175 N,
+  // 525 N): guesses +52.5 N and -157.5 N in x, and the +185 N they leave of the total's 80 N x
+  // shared 1:3.
+  EXPECT_NEAR(out[0].force[0], 52.5 + 0.25 * 185.0, 1e-12);
+  EXPECT_NEAR(out[1].force[0], -157.5 + 0.75 * 185.0, 1e-12);
   EXPECT_EQ(out[0].torque[0], 0.0);
+  // Whole-body COP shares: the total acts at 0.25 cop_r + 0.75 cop_l, as the normals say, so
+  // the same split.
+  options.shares = rtmsk::id::SplitShares::Moment;
+  std::vector<ExternalWrench> by_moment;
+  rtmsk::id::splitGroundReaction(total, com, up, feet, options, by_moment);
+  for (int i = 0; i < 2; ++i) EXPECT_NEAR((by_moment[i].force - out[i].force).norm(), 0, 1e-9);
+  // Insoles that read 1:1 where the moment says 1:3: the least-squares blend of the two,
+  // lambda_r = (2 r / s_r^2 + d.(c - p_l) / s_c^2) / (2 / s_r^2 + |d|^2 / s_c^2), d = p_r - p_l.
+  feet[0].normal_force = feet[1].normal_force = 200.0;
+  rtmsk::id::splitGroundReaction(total, com, up, feet, options, by_moment);
+  const Vec3 d = cop_r - cop_l, c = 0.25 * cop_r + 0.75 * cop_l;
+  const double wr = 1 / (options.ratio_sigma * options.ratio_sigma),
+               wc = 1 / (options.cop_sigma * options.cop_sigma);
+  const double lambda_r = (2 * 0.5 * wr + wc * (~d * (c - cop_l))) / (2 * wr + wc * (~d * d));
+  EXPECT_NEAR(by_moment[0].force[1], 700.0 * lambda_r, 1e-9);
+  EXPECT_NEAR(by_moment[1].force[1], 700.0 * (1 - lambda_r), 1e-9);
+  EXPECT_EQ(by_moment[0].point, cop_r);
+  // ... and with the COP shift the feet's forces give the total moment, horizontal parts too.
+  options.cop_shift = 1.0;
+  rtmsk::id::splitGroundReaction(total, com, up, feet, options, by_moment);
+  const GroundWrench shifted = rtmsk::id::totalOf(by_moment);
+  EXPECT_NEAR((shifted.moment - total.moment).norm(), 0, 1e-9);
+  EXPECT_NEAR((shifted.force - total.force).norm(), 0, 1e-9);
+  const Vec3 shift = by_moment[0].point - cop_r;
+  EXPECT_NEAR((by_moment[1].point - cop_l - shift).norm(), 0, 1e-12);  // one shift for both
+  EXPECT_NEAR(shift.norm(), (c - (lambda_r * cop_r + (1 - lambda_r) * cop_l)).norm(), 1e-9);
+  options.cop_shift = 0.0;
+  feet[0].normal_force = 100.0;
+  feet[1].normal_force = 300.0;
+  options.shares = rtmsk::id::SplitShares::Normals;
   // Measured normal forces kept as the vertical components.
   options.measured_normal = true;
   rtmsk::id::splitGroundReaction(total, com, up, feet, options, out);
@@ -148,6 +191,26 @@ TEST(GroundReaction, SplitKeepsTheTotalAndFollowsTheNormalForces) {
   feet[1].normal_force = 10;
   rtmsk::id::splitGroundReaction(total, com, up, feet, options, out);
   EXPECT_EQ(out[0].force.norm() + out[1].force.norm() + out[1].torque.norm(), 0.0);
+}
+
+TEST(GroundReaction, WholeBodyCopIsWhereTheTotalActs) {
+  // A force at a known point on a floor plane plus a free moment about the plane's normal: the
+  // COP formula gives the point back, for ground's y up and for a tilted vertical.
+  for (const Vec3& up : {Vec3(0, 1, 0), Vec3(0.1, 0.95, -0.2).normalize()}) {
+    const double height = 0.07;
+    const Vec3 along = (up % Vec3(0, 0, 1)).normalize(), across = up % along;
+    const Vec3 p = 0.4 * along - 0.15 * across + height * up;
+    GroundWrench total;
+    total.force = 650.0 * up + 40.0 * along - 25.0 * across;
+    total.moment = p % total.force + 3.0 * up;
+    Vec3 cop;
+    ASSERT_TRUE(rtmsk::id::wholeBodyCop(total, up, height, 20.0, cop));
+    EXPECT_NEAR((cop - p).norm(), 0, 1e-12);
+    total.force = 10.0 * up;  // too light: no COP
+    EXPECT_FALSE(rtmsk::id::wholeBodyCop(total, up, height, 20.0, cop));
+    total.force = Vec3(std::nan(""), 1e3, 0);
+    EXPECT_FALSE(rtmsk::id::wholeBodyCop(total, up, height, 20.0, cop));
+  }
 }
 
 // N m RMS (hip, knee, ankle): ID with the plates and the root estimate against OpenSim's ID.
@@ -249,7 +312,7 @@ TEST(GroundReaction, ShearEstimateMovesIdTowardsOpenSimsForcePlateId) {
     }
     GroundWrench est;
     ASSERT_EQ(whole.compute(walk.q[i], walk.qd[i], walk.qdd[i], est), Status::Ok);
-    rtmsk::id::SplitOptions options;
+    rtmsk::id::SplitOptions options = normalsSplit();
     rtmsk::id::splitGroundReaction(est, whole.massCenter(), Vec3(0, 1, 0), feet, options, split);
     options.measured_normal = true;
     rtmsk::id::splitGroundReaction(est, whole.massCenter(), Vec3(0, 1, 0), feet, options,
@@ -391,11 +454,12 @@ class IdScore {
   /// ID with the whole-body total (or `given`) split between `feet`.
   void shear(int c, const std::vector<double>& q, const std::vector<double>& qd,
              const std::vector<double>& qdd, const std::vector<FootContact>& feet,
-             const GroundWrench* given = nullptr) {
+             const GroundWrench* given = nullptr,
+             const rtmsk::id::SplitOptions& options = normalsSplit()) {
     GroundWrench est;
     ASSERT_EQ(whole_.compute(q, qd, qdd, est), Status::Ok);
     if (given) est = *given;
-    rtmsk::id::splitGroundReaction(est, whole_.massCenter(), Vec3(0, 1, 0), feet, {}, split_);
+    rtmsk::id::splitGroundReaction(est, whole_.massCenter(), Vec3(0, 1, 0), feet, options, split_);
     record(c, q, qd, qdd, split_);
   }
   double rms(int c, size_t j) const { return ::rms(err_[c][j]); }
@@ -537,6 +601,53 @@ void pelvisAccelerometer(const Walk& walk, rtmsk::id::RootTranslationEstimator& 
   }
 }
 
+/// A sacral IMU on the pelvis (config/subjects/gait2354.yaml), body frame (m).
+const Vec3 kSacralImu(-0.15, 0.05, 0.0);
+
+/// One frame of the live chain offline: the chain's kinematics with the root translations at
+/// their defaults (ik_node: orientations only) and the pelvis accelerometer's root
+/// accelerations (qdd_acc), the plates moved with the feet, at chain frame i / OpenSim frame o.
+struct ChainFrame {
+  double t;
+  size_t i, o;
+  std::vector<double> q, qd, qdd, qdd_acc;
+  TrialLoads loads;
+  const SimTK::State* s_chain;
+};
+
+/// Calls f(ChainFrame) for every chain frame from trial time 0.62 s that OpenSim's ID has.
+template <typename F>
+void forEachChainFrame(const Walk& walk, const Walk& chain, IdScore& score, F&& f) {
+  const Model& m = *walk.model;
+  const int pelvis = m.findBody("pelvis");
+  rtmsk::id::RootTranslationEstimator root(walk.model);
+  std::vector<double> acc_t;
+  std::vector<Vec3> acc;
+  pelvisAccelerometer(walk, root, pelvis, kSacralImu, acc_t, acc);
+  const auto nearest = [](const std::vector<double>& times, double t) {
+    size_t k = 0;
+    while (k + 1 < times.size() && std::fabs(times[k + 1] - t) < std::fabs(times[k] - t)) ++k;
+    return std::fabs(times[k] - t) <= 1e-5 ? k : times.size();
+  };
+  SimTK::State s_true = m.defaultState(), s_chain = m.defaultState();
+  for (size_t i = 0; i < chain.time.size(); ++i) {
+    const double t = chain.time[i];
+    const size_t o = nearest(walk.time, t), ai = nearest(acc_t, t);
+    if (t < 0.62 - 1e-6 || !score.at(t) || o == walk.time.size() || ai == acc_t.size()) continue;
+    m.setQRaw(s_true, walk.q[o]);
+    m.system().realize(s_true, SimTK::Stage::Position);
+    ChainFrame c{t, i, o, chain.q[i], chain.qd[i], chain.qdd[i], {}, {}, &s_chain};
+    untrack(m, root.coordinates(), c.q, c.qd, c.qdd);
+    m.setQRaw(s_chain, c.q);
+    m.system().realize(s_chain, SimTK::Stage::Position);
+    c.loads = trialLoads(walk, t, s_true, s_chain);
+    c.qdd_acc = c.qdd;
+    ASSERT_EQ(root.fromPointAcceleration(c.q, c.qd, c.qdd_acc, pelvis, kSacralImu, acc[ai]),
+              Status::Ok);
+    f(c);
+  }
+}
+
 }  // namespace
 
 TEST(RootTranslation, WhatSeparatesTheChainFromOpenSim) {
@@ -572,50 +683,29 @@ TEST(RootTranslation, WhatSeparatesTheChainFromOpenSim) {
   const Walk chain = chainWalk(trial, walk);
   const Model& m = *walk.model;
   const int pelvis = m.findBody("pelvis");
-  const Vec3 p_imu(-0.15, 0.05, 0.0);  // a sacral IMU (config/subjects/gait2354.yaml)
   rtmsk::id::RootTranslationEstimator root(walk.model);
   IdScore score(walk, trial, kCases, kLegJoints);
-  SimTK::State s_true = m.defaultState(), s_chain = m.defaultState();
-  std::vector<double> acc_t;
-  std::vector<Vec3> acc;
-  pelvisAccelerometer(walk, root, pelvis, p_imu, acc_t, acc);
-  const auto nearest = [](const std::vector<double>& times, double t) {
-    size_t k = 0;
-    while (k + 1 < times.size() && std::fabs(times[k + 1] - t) < std::fabs(times[k] - t)) ++k;
-    return std::fabs(times[k] - t) <= 1e-5 ? k : times.size();
-  };
-  for (size_t i = 0; i < chain.time.size(); ++i) {
-    const double t = chain.time[i];
-    const size_t o = nearest(walk.time, t), ai = nearest(acc_t, t);
-    if (t < 0.62 - 1e-6 || !score.at(t) || o == walk.time.size() || ai == acc_t.size()) continue;
-    m.setQRaw(s_true, walk.q[o]);
-    m.system().realize(s_true, SimTK::Stage::Position);
-    // The chain's pose with the root at its default translation (ik_node: orientations only).
-    std::vector<double> qf = chain.q[i], qdf = chain.qd[i], qddf = chain.qdd[i];
-    untrack(m, root.coordinates(), qf, qdf, qddf);
-    m.setQRaw(s_chain, qf);
-    m.system().realize(s_chain, SimTK::Stage::Position);
-    const TrialLoads l = trialLoads(walk, t, s_true, s_chain);
-    std::vector<double> qd_st = qdf, qdd_st = qddf, qdd_os = qddf, qdd_acc = qddf, qdd_rf = qddf;
-    ASSERT_EQ(root.estimate(qf, qd_st, qdd_st, l.contacts), Status::Ok);
+  forEachChainFrame(walk, chain, score, [&](const ChainFrame& f) {
+    const TrialLoads& l = f.loads;
+    std::vector<double> qd_st = f.qd, qdd_st = f.qdd, qdd_os = f.qdd, qdd_rf = f.qdd;
+    ASSERT_EQ(root.estimate(f.q, qd_st, qdd_st, l.contacts), Status::Ok);
     for (int c : root.coordinates()) {
-      qdd_os[c] = walk.qdd[o][c];
-      qdd_rf[c] = chain.qdd[i][c];
+      qdd_os[c] = walk.qdd[f.o][c];
+      qdd_rf[c] = chain.qdd[f.i][c];
     }
-    ASSERT_EQ(root.fromPointAcceleration(qf, qdf, qdd_acc, pelvis, p_imu, acc[ai]), Status::Ok);
-    score.record(kPlatesRootFiltered, qf, qdf, qdd_rf, l.moved);
-    score.record(kPlatesRootStance, qf, qd_st, qdd_st, l.moved);
-    score.record(kPlatesRootOpenSim, qf, qdf, qdd_os, l.moved);
-    score.record(kPlatesRootAccel, qf, qdf, qdd_acc, l.moved);
-    score.shear(kShearOpenSim, walk.q[o], walk.qd[o], walk.qdd[o], l.feet_true);
+    score.record(kPlatesRootFiltered, f.q, f.qd, qdd_rf, l.moved);
+    score.record(kPlatesRootStance, f.q, qd_st, qdd_st, l.moved);
+    score.record(kPlatesRootOpenSim, f.q, f.qd, qdd_os, l.moved);
+    score.record(kPlatesRootAccel, f.q, f.qd, f.qdd_acc, l.moved);
+    score.shear(kShearOpenSim, walk.q[f.o], walk.qd[f.o], walk.qdd[f.o], l.feet_true);
     const GroundWrench plate_total = rtmsk::id::totalOf(l.plates);
-    score.shear(kShearOpenSimPlatesTotal, walk.q[o], walk.qd[o], walk.qdd[o], l.feet_true,
+    score.shear(kShearOpenSimPlatesTotal, walk.q[f.o], walk.qd[f.o], walk.qdd[f.o], l.feet_true,
                 &plate_total);
-    score.shear(kShearRootFiltered, qf, qdf, qdd_rf, l.feet);
-    score.shear(kShearRootStance, qf, qd_st, qdd_st, l.feet);
-    score.shear(kShearRootOpenSim, qf, qdf, qdd_os, l.feet);
-    score.shear(kShearRootAccel, qf, qdf, qdd_acc, l.feet);
-  }
+    score.shear(kShearRootFiltered, f.q, f.qd, qdd_rf, l.feet);
+    score.shear(kShearRootStance, f.q, qd_st, qdd_st, l.feet);
+    score.shear(kShearRootOpenSim, f.q, f.qd, qdd_os, l.feet);
+    score.shear(kShearRootAccel, f.q, f.qd, f.qdd_acc, l.feet);
+  });
   ASSERT_GT(score.frames(), 50u);
   std::printf("gait2354, chain kinematics, trial time 0.62-1.5 s, %zu frames:\n", score.frames());
   score.print(labels);
@@ -630,9 +720,10 @@ TEST(RootTranslation, WhatSeparatesTheChainFromOpenSim) {
   }
   // Bad input is rejected (qdd untouched).
   std::vector<double> q0 = walk.q[0], qd0 = walk.qd[0], qdd0 = walk.qdd[0];
-  EXPECT_EQ(root.fromPointAcceleration({}, qd0, qdd0, pelvis, p_imu, Vec3(0)), Status::Rejected);
-  EXPECT_EQ(root.fromPointAcceleration(q0, qd0, qdd0, 99, p_imu, Vec3(0)), Status::Rejected);
-  EXPECT_EQ(root.fromPointAcceleration(q0, qd0, qdd0, pelvis, p_imu, Vec3(std::nan(""))),
+  EXPECT_EQ(root.fromPointAcceleration({}, qd0, qdd0, pelvis, kSacralImu, Vec3(0)),
+            Status::Rejected);
+  EXPECT_EQ(root.fromPointAcceleration(q0, qd0, qdd0, 99, kSacralImu, Vec3(0)), Status::Rejected);
+  EXPECT_EQ(root.fromPointAcceleration(q0, qd0, qdd0, pelvis, kSacralImu, Vec3(std::nan(""))),
             Status::Rejected);
   EXPECT_EQ(qdd0, walk.qdd[0]);
 }
@@ -688,5 +779,108 @@ TEST(RootTranslation, WithThePlatesTheKinematicsFilterIsWhatStays) {
   for (size_t j = 0; j < kLegJoints.size(); ++j) {
     EXPECT_LT(score.rms(1, j), 2.0) << kLegJoints[j];
     EXPECT_LT(score.rms(2, j), 1.5) << kLegJoints[j];
+  }
+}
+
+namespace {
+
+/// What the insole simulator streams for the Gait2354 trial (sim::InsoleSynthesizer, 100 Hz,
+/// trial time), ideal or through its realistic error model (sim::InsoleErrorModel, the
+/// `realistic` mode's defaults: config/insole_sim.yaml).
+struct InsoleTrack {
+  rtmsk::sim::InsoleSynthesisConfig config;
+  std::vector<rtmsk::sim::InsoleSynthSample> samples;
+};
+
+InsoleTrack insoleTrack(bool realistic) {
+  InsoleTrack track;
+  track.config.external_loads_file =
+      rtmsk::io::dataFile(std::string(kGait2354) + "subject01_walk1_grf.xml");
+  track.config.kinematics_file =
+      rtmsk::io::dataFile(std::string(kGait2354) + "OutputReference/subject01_walk1_ik.mot");
+  track.config.model_file = rtmsk::io::dataFile(gait2354Trial().model);
+  rtmsk::sim::InsoleSynthesizer synth(track.config);
+  track.samples = synth.samples();
+  if (realistic) {
+    rtmsk::sim::InsoleErrorConfig e;
+    e.sensor_area_cm2 = track.config.sensor_area_cm2;
+    e.min_force_n = track.config.min_force_n;
+    rtmsk::sim::applyInsoleErrors(e, rtmsk::sim::InsoleSynthesizer::sensorSites(),
+                                  track.config.rate_hz, track.samples);
+  }
+  return track;
+}
+
+/// The feet as id_node sees them at t on the chain's pose: the nearest sample's normal force
+/// at its COP on the posed insole (X_GI = X_GB X_BI, insole_sim's offsets, OpenSim body axes ->
+/// insole axes x forward, y left, z up), loaded insoles only (id_node's insole_min_force 20 N).
+std::vector<FootContact> insoleFeet(const InsoleTrack& track, const Model& m, const SimTK::State& s,
+                                    double t) {
+  const auto& samples = track.samples;
+  size_t k = 0;
+  while (k + 1 < samples.size() &&
+         std::fabs(samples[k + 1].frame.time - t) < std::fabs(samples[k].frame.time - t))
+    ++k;
+  const SimTK::Rotation R_BI(SimTK::Mat33(1, 0, 0, 0, 0, 1, 0, -1, 0), true);
+  std::vector<FootContact> feet;
+  for (int side = 0; side < 2; ++side) {  // 0 left, 1 right (InsoleSynthesisConfig::body)
+    const auto kind =
+        side == 0 ? rtmsk::sensors::InsoleSide::kLeft : rtmsk::sensors::InsoleSide::kRight;
+    const rtmsk::sensors::InsoleSample& in = samples[k].frame.side(kind);
+    if (!(in.total_force_n >= 20.0)) continue;
+    const auto p =
+        rtmsk::sensors::copToInsoleFrame(kind, in.cop_normalised, track.config.size[side]);
+    const auto& o = track.config.offset[side];
+    const SimTK::Transform X_BI(R_BI, Vec3(o[0], o[1], o[2]));
+    const int body = m.findBody(track.config.body[side]);
+    feet.push_back({body, in.total_force_n, m.bodyPose(s, body) * (X_BI * Vec3(p.x, p.y, p.z))});
+  }
+  return feet;
+}
+
+}  // namespace
+
+TEST(InsoleSplit, TheWholeBodyCopSharesTheLoadOfMisreadingInsoles) {
+  // The live chain offline (chain kinematics, pelvis accelerometer root, estimated shear) with
+  // the insole simulator's ideal and realistic insoles, split by the normal forces' ratio at the
+  // insoles' COPs (the published rule), by the whole-body COP (SplitShares::Moment) without
+  // COP shift, and with the defaults (SplitOptions{}: shift 0.5), against OpenSim's
+  // force-plate ID.
+  using rtmsk::id::SplitOptions;
+  SplitOptions moment;
+  moment.cop_shift = 0.0;
+  const SplitOptions defaults, normals = normalsSplit();
+  const SplitOptions* splits[] = {&normals, &moment, &defaults};
+  enum { kIdealNormals, kIdealMoment, kIdealDefault, kRealNormals, kRealMoment, kRealDefault };
+  const char* labels[] = {"ideal, normals' ratio",     "ideal, whole-body COP",
+                          "ideal, COP shift 0.5",      "realistic, normals' ratio",
+                          "realistic, whole-body COP", "realistic, COP shift 0.5"};
+  const Trial& trial = gait2354Trial();
+  const Walk walk = loadWalk(trial);
+  const Walk chain = chainWalk(trial, walk);
+  const InsoleTrack tracks[] = {insoleTrack(false), insoleTrack(true)};
+  IdScore score(walk, trial, 6, kLegJoints);
+  forEachChainFrame(walk, chain, score, [&](const ChainFrame& f) {
+    for (int r = 0; r < 2; ++r) {
+      const std::vector<FootContact> feet = insoleFeet(tracks[r], *walk.model, *f.s_chain, f.t);
+      for (int k = 0; k < 3; ++k)
+        score.shear(3 * r + k, f.q, f.qd, f.qdd_acc, feet, nullptr, *splits[k]);
+    }
+  });
+  ASSERT_GT(score.frames(), 50u);
+  std::printf("gait2354, chain kinematics + accelerometer, simulated insoles, %zu frames:\n",
+              score.frames());
+  score.print(labels);
+  // Ideal insoles: issue 13's targets (hip and knee <= 15 N m, ankle <= 8). Realistic ones: the
+  // split no longer follows their misread normal forces (hip and knee at most half the
+  // published rule's error) and their COPs are corrected halfway (ankle).
+  const double ideal_bound[] = {15.0, 15.0, 8.0}, real_bound[] = {20.0, 13.0, 13.5};
+  for (size_t j = 0; j < kLegJoints.size(); ++j) {
+    const std::string& name = kLegJoints[j];
+    EXPECT_LT(score.rms(kIdealDefault, j), ideal_bound[j % 3]) << name;
+    EXPECT_LT(score.rms(kIdealMoment, j), ideal_bound[j % 3]) << name;
+    EXPECT_LT(score.rms(kRealDefault, j), real_bound[j % 3]) << name;
+    EXPECT_LT(score.rms(kRealDefault, j), (j % 3 == 2 ? 0.9 : 0.5) * score.rms(kRealNormals, j))
+        << name;
   }
 }

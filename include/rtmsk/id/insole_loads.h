@@ -21,9 +21,11 @@ namespace rtmsk::id {
 enum class GrfDirection { Ground, Foot };
 enum class GrfShear { None, Estimated };
 
-/// Parses "ground"/"foot" and "none"/"estimated"; throws std::invalid_argument naming the value.
+/// Parses "ground"/"foot", "none"/"estimated" and "moment"/"normals" (SplitShares); throws
+/// std::invalid_argument naming the value.
 GrfDirection parseGrfDirection(const std::string& text);
 GrfShear parseGrfShear(const std::string& text);
+SplitShares parseGrfSplit(const std::string& text);
 
 /// One insole's sample at the frame's instant.
 struct InsoleReading {

@@ -77,8 +77,10 @@ struct IdNodeParams {
   double wrench_latency = 0.0;   ///< s: insole stamps lag the kinematics of the same instant
   double wrench_timeout = 0.15;  ///< s after a frame's stamp: solved without its wrenches
   std::string grf_direction = "ground", grf_shear = "estimated";
-  id::InsoleLoadOptions loads;  ///< direction, shear from the two above; ~insole_min_force,
-                                ///< ~grf_measured_normal
+  std::string grf_split = "moment";  ///< moment | normals (id::SplitShares)
+  id::InsoleLoadOptions loads;       ///< direction, shear, split from the three above;
+                                     ///< ~insole_min_force, ~grf_measured_normal, ~grf_cop_shift,
+                                     ///< ~grf_cop_sigma, ~grf_ratio_sigma
   std::string root_translation = "auto";  ///< auto | stance | kinematics
   std::string wrench_source = "insoles";  ///< insoles | forceplates
   std::vector<IdInsoleParams> insoles;    ///< ~insoles (e.g. [left, right]); none with plates
