@@ -42,6 +42,9 @@ TEST(InsoleLoads, ParsesTheModesAndNamesABadValue) {
     EXPECT_NE(std::string(e.what()).find("'up'"), std::string::npos);
   }
   EXPECT_THROW(rtmsk::id::parseGrfShear("yes"), std::invalid_argument);
+  EXPECT_EQ(rtmsk::id::parseGrfSplit("moment"), rtmsk::id::SplitShares::Moment);
+  EXPECT_EQ(rtmsk::id::parseGrfSplit("normals"), rtmsk::id::SplitShares::Normals);
+  EXPECT_THROW(rtmsk::id::parseGrfSplit("ratio"), std::invalid_argument);
 }
 
 TEST(InsoleLoads, DirectionGroundOrFootAndTheSwingThreshold) {
@@ -83,7 +86,8 @@ TEST(InsoleLoads, EstimatedShearCarriesTheWholeBodyTotal) {
   std::vector<double> q(n, 0.0), qd(n, 0.0), qdd(n, 0.0);
   qdd[model->findCoordinate("pelvis_tx")] = 1.5;  // accelerating forwards
   qdd[model->findCoordinate("pelvis_ty")] = 2.0;
-  InsoleLoadOptions o;  // defaults: ground, estimated
+  InsoleLoadOptions o;  // defaults: ground, estimated; split by the normals' ratio first
+  o.split.shares = rtmsk::id::SplitShares::Normals;
   InsoleLoads loads(model, o);
   InsoleReading right, left;
   right.body = model->findBody("calcn_r");
@@ -104,8 +108,19 @@ TEST(InsoleLoads, EstimatedShearCarriesTheWholeBodyTotal) {
   EXPECT_NEAR(sum.force[0], whole.totalMass() * 1.5, 1e-9);
   EXPECT_NEAR(sum.force[1], whole.totalMass() * (9.80665 + 2.0), 1e-9);
   EXPECT_NEAR(out[0].force[1] / out[1].force[1], 300.0 / 500.0, 1e-12);
+  // The whole-body COP split with the whole COP residual moved: the feet's forces then give the
+  // total moment as well (every component: the free moment takes the vertical one).
+  o.split = rtmsk::id::SplitOptions{};
+  o.split.cop_shift = 1.0;
+  o.split.max_cop_shift = 10.0;
+  InsoleLoads balanced(model, o);
+  ASSERT_EQ(balanced.assemble(q, qd, qdd, {right, left}, out), Status::Ok);
+  const rtmsk::id::GroundWrench all = rtmsk::id::totalOf(out);
+  EXPECT_NEAR((all.force - total.force).norm(), 0, 1e-9);
+  EXPECT_NEAR((all.moment - total.moment).norm(), 0, 1e-9);
   q[3] = std::nan("");
   EXPECT_EQ(loads.assemble(q, qd, qdd, {right, left}, out), Status::Rejected);
+  EXPECT_EQ(balanced.assemble(q, qd, qdd, {right, left}, out), Status::Rejected);
 }
 
 }  // namespace
