@@ -786,13 +786,14 @@ namespace {
 
 /// What the insole simulator streams for the Gait2354 trial (sim::InsoleSynthesizer, 100 Hz,
 /// trial time), ideal or through its realistic error model (sim::InsoleErrorModel, the
-/// `realistic` mode's defaults: config/insole_sim.yaml).
+/// `realistic` mode's defaults: config/insole_sim.yaml; `layout_only`: without the sensors'
+/// lag and gains, so that only the COP from the 16 sensor sites and the noise are left).
 struct InsoleTrack {
   rtmsk::sim::InsoleSynthesisConfig config;
   std::vector<rtmsk::sim::InsoleSynthSample> samples;
 };
 
-InsoleTrack insoleTrack(bool realistic) {
+InsoleTrack insoleTrack(bool realistic, bool layout_only = false) {
   InsoleTrack track;
   track.config.external_loads_file =
       rtmsk::io::dataFile(std::string(kGait2354) + "subject01_walk1_grf.xml");
@@ -803,6 +804,10 @@ InsoleTrack insoleTrack(bool realistic) {
   track.samples = synth.samples();
   if (realistic) {
     rtmsk::sim::InsoleErrorConfig e;
+    if (layout_only) {
+      e.tau_rise_s = e.tau_fall_s = 0.0;
+      e.gain_min = e.gain_max = 1.0;
+    }
     e.sensor_area_cm2 = track.config.sensor_area_cm2;
     e.min_force_n = track.config.min_force_n;
     rtmsk::sim::applyInsoleErrors(e, rtmsk::sim::InsoleSynthesizer::sensorSites(),
@@ -852,16 +857,18 @@ TEST(InsoleSplit, TheWholeBodyCopSharesTheLoadOfMisreadingInsoles) {
   const SplitOptions defaults, normals = normalsSplit();
   const SplitOptions* splits[] = {&normals, &moment, &defaults};
   enum { kIdealNormals, kIdealMoment, kIdealDefault, kRealNormals, kRealMoment, kRealDefault };
-  const char* labels[] = {"ideal, normals' ratio",     "ideal, whole-body COP",
-                          "ideal, COP shift 0.5",      "realistic, normals' ratio",
-                          "realistic, whole-body COP", "realistic, COP shift 0.5"};
+  const char* labels[] = {"ideal, normals' ratio",        "ideal, whole-body COP",
+                          "ideal, COP shift 0.5",         "realistic, normals' ratio",
+                          "realistic, whole-body COP",    "realistic, COP shift 0.5",
+                          "sensor layout only, normals",  "sensor layout only, whole-body COP",
+                          "sensor layout only, shift 0.5"};
   const Trial& trial = gait2354Trial();
   const Walk walk = loadWalk(trial);
   const Walk chain = chainWalk(trial, walk);
-  const InsoleTrack tracks[] = {insoleTrack(false), insoleTrack(true)};
-  IdScore score(walk, trial, 6, kLegJoints);
+  const InsoleTrack tracks[] = {insoleTrack(false), insoleTrack(true), insoleTrack(true, true)};
+  IdScore score(walk, trial, 9, kLegJoints);
   forEachChainFrame(walk, chain, score, [&](const ChainFrame& f) {
-    for (int r = 0; r < 2; ++r) {
+    for (int r = 0; r < 3; ++r) {
       const std::vector<FootContact> feet = insoleFeet(tracks[r], *walk.model, *f.s_chain, f.t);
       for (int k = 0; k < 3; ++k)
         score.shear(3 * r + k, f.q, f.qd, f.qdd_acc, feet, nullptr, *splits[k]);
