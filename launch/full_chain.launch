@@ -47,6 +47,9 @@
   <arg name="filter_window" default=""/>
   <arg name="filter_delay" default=""/>
   <arg name="tf_prefix" default=""/>          <!-- namespace of every frame (~tf_prefix of all nodes) -->
+  <!-- SCHED_FIFO priority (1-99) of the processing nodes' threads (~realtime_priority: README
+       "Latency"); empty: normal scheduling -->
+  <arg name="realtime_priority" default=""/>
   <arg name="deadline" default=""/>           <!-- s, so_node ~deadline (0: none); empty: config -->
   <!-- deterministic:=true: no SO deadline and cold-started frames, so /muscle_states do not
        depend on timing or on the worker count (replays, the determinism test) -->
@@ -186,6 +189,7 @@
     <arg name="joint_reactions" value="$(arg joint_reactions)"/>
     <arg name="missing_timeout" value="$(arg missing_timeout)"/>
     <arg name="wrench_timeout" value="$(arg wrench_timeout)"/>
+    <arg name="realtime_priority" value="$(arg realtime_priority)"/>
     <!-- hardware: the rate of config/hardware_lower_body.yaml; sim: the trial's, scaled -->
     <arg if="$(eval arg('source') == 'sim' and not arg('ar'))" name="rate"
          value="$(eval float(arg('sensor_rate')) * float(arg('rate_scale')))"/>

@@ -24,6 +24,9 @@
   <arg name="joint_reactions" default=""/>    <!-- so_node ~joint_reactions: true | false | [joints] -->
   <arg name="missing_timeout" default=""/>    <!-- s, ik_node ~missing_timeout -->
   <arg name="wrench_timeout" default=""/>     <!-- s, id_node ~wrench_timeout -->
+  <!-- SCHED_FIFO priority (1-99) of every thread of ik_node, id_node and so_node once set up
+       (~realtime_priority, README "Latency"); empty: normal scheduling -->
+  <arg name="realtime_priority" default=""/>
 
   <node unless="$(arg only_so)" pkg="rtmsk" type="ik_node" name="ik_node" output="screen">
     <param if="$(eval arg('model') != '')" name="model" value="$(arg model)"/>
@@ -33,6 +36,8 @@
     <param if="$(eval arg('rate') != '')" name="rate" value="$(arg rate)"/>
     <param name="tf_prefix" value="$(arg tf_prefix)"/>
     <param name="replay_rate" value="$(arg replay_rate)"/>
+    <param if="$(eval arg('realtime_priority') != '')" name="realtime_priority"
+           value="$(arg realtime_priority)"/>
     <param if="$(eval arg('missing_timeout') != '')" name="missing_timeout"
            value="$(arg missing_timeout)"/>
   </node>
@@ -50,12 +55,16 @@
       <param name="tf_prefix" value="$(arg tf_prefix)"/>
       <param if="$(eval arg('wrench_timeout') != '')" name="wrench_timeout"
              value="$(arg wrench_timeout)"/>
+      <param if="$(eval arg('realtime_priority') != '')" name="realtime_priority"
+             value="$(arg realtime_priority)"/>
     </node>
     <node pkg="rtmsk" type="so_node" name="so_node" output="screen">
       <param if="$(eval arg('model') != '')" name="model" value="$(arg model)"/>
       <param name="workers" value="$(arg workers)"/>
       <param if="$(eval arg('deadline') != '')" name="deadline" value="$(arg deadline)"/>
       <param name="warm_start" value="$(arg warm_start)"/>
+      <param if="$(eval arg('realtime_priority') != '')" name="realtime_priority"
+             value="$(arg realtime_priority)"/>
       <rosparam if="$(eval arg('joint_reactions') != '')" param="joint_reactions"
                 subst_value="true">$(arg joint_reactions)</rosparam>
     </node>

@@ -2,7 +2,8 @@
 # src/nodes whose main() constructs the node class and spins. Nothing numerical lives here.
 set(ROS_DIR ${RTMSK_ROOT}/src/ros)
 set(RTMSK_ROS_SOURCES ${ROS_DIR}/udp_socket.cpp ${ROS_DIR}/wait_for_subscribers.cpp
-                       ${ROS_DIR}/sim_epoch.cpp ${ROS_DIR}/bag_recorder_node.cpp)
+                       ${ROS_DIR}/sim_epoch.cpp ${ROS_DIR}/bag_recorder_node.cpp
+                       ${ROS_DIR}/realtime_priority.cpp)
 set(RTMSK_ROS_DEPS)
 # bag_recorder: the chain's outputs into a bag without rosbag record's 100-message queues
 set(RTMSK_NODES bag_recorder)
