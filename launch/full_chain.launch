@@ -44,6 +44,9 @@
   <arg name="filter" default="local_polynomial"/>
   <!-- ik_node's filter window and delay in samples (empty: config; 100 Hz: 31 / 10 = 100 ms);
        lower delay, more noise: 21 / 5 = 50 ms, 15 / 3 = 30 ms (README "Latency") -->
+  <!-- ik_filter: default (config) | low_delay (config/filter_low_delay.yaml, 100 Hz sets: window 21,
+       delay 5 = 50 ms, the default's kind and degree); filter_window / filter_delay override both -->
+  <arg name="ik_filter" default="default"/>
   <arg name="filter_window" default=""/>
   <arg name="filter_delay" default=""/>
   <arg name="tf_prefix" default=""/>          <!-- namespace of every frame (~tf_prefix of all nodes) -->
@@ -80,6 +83,11 @@
   <arg name="align_to" default="1.0"/>         <!-- s: the simulators' shared epoch is rounded up to this -->
   <arg name="insole_port" default="18388"/>
   <arg name="insole_latency" default="0.1"/>   <!-- s, the simulated insole (and plate) link latency -->
+  <!-- the simulated OpenGo relay's bursts (samples, up to; config/insole_sim.yaml 8) and extra
+       latency per burst (s, uniform; config 0.03); empty: config. insole_burst_max:=1
+       insole_latency_jitter:=0: a fixed insole_latency link (README "Latency") -->
+  <arg name="insole_burst_max" default=""/>
+  <arg name="insole_latency_jitter" default=""/>
   <!-- wrench_source: insoles (insole_sim / insole_driver) or forceplates (validation:
        forceplate_sim streams the trial's plates, forceplate/<n>/wrench; id_node applies them) -->
   <arg name="wrench_source" default="insoles"/>
@@ -112,6 +120,8 @@
          name="rtmsk_grf_direction" value="$(arg grf_direction_must_be_ground_or_foot)"/>
   <param unless="$(eval arg('grf_shear') in ['', 'estimated', 'none'])"
          name="rtmsk_grf_shear" value="$(arg grf_shear_must_be_estimated_or_none)"/>
+  <param unless="$(eval arg('ik_filter') in ['default', 'low_delay'])"
+         name="rtmsk_ik_filter" value="$(arg ik_filter_must_be_default_or_low_delay)"/>
   <param unless="$(eval arg('setup') in ['full_chain', 'lower_body', 'upper_body_ar'])"
          name="rtmsk_setup" value="$(arg setup_must_be_full_chain_lower_body_or_upper_body_ar)"/>
   <param unless="$(eval arg('wrench_source') in ['insoles', 'forceplates'])"
@@ -129,6 +139,8 @@
     <rosparam command="load" file="$(arg config)" subst_value="true"/>
     <rosparam if="$(eval float(arg('sensor_rate')) == 100.0 or arg('source') == 'hardware')"
               command="load" file="$(find rtmsk)/config/sensors_100hz.yaml"/>
+    <rosparam if="$(eval arg('ik_filter') == 'low_delay')" command="load"
+              file="$(find rtmsk)/config/filter_low_delay.yaml"/>
   </group>
   <rosparam if="$(arg sim)" command="load" ns="insole_sim"
             file="$(find rtmsk)/config/insole_sim.yaml"/>
@@ -150,6 +162,8 @@
     <arg name="loop" value="$(arg loop)"/>
     <arg name="insole_port" value="$(arg insole_port)"/>
     <arg name="insole_latency" value="$(arg insole_latency)"/>
+    <arg name="insole_burst_max" value="$(arg insole_burst_max)"/>
+    <arg name="insole_latency_jitter" value="$(arg insole_latency_jitter)"/>
     <arg name="wrench_source" value="$(arg wrench_source)"/>
     <arg name="insole_model" value="$(arg insole_model)"/>
   </include>

@@ -18,6 +18,9 @@
   <arg name="align_to" default="1.0"/>
   <arg name="insole_port" default="18388"/>
   <arg name="insole_latency" default="0.1"/>
+  <!-- the relay's bursts (samples, up to) and extra latency per burst (s); empty: the config's -->
+  <arg name="insole_burst_max" default=""/>
+  <arg name="insole_latency_jitter" default=""/>
   <!-- realistic: the OpenGo's errors (README "Moticon OpenGo insoles"); ideal: the plates' values -->
   <arg name="insole_model" default="realistic"/>
   <arg name="loop" default="false"/>           <!-- repeat the trial until stopped -->
@@ -64,6 +67,10 @@
       <param name="port" value="$(arg insole_port)"/>
       <param name="rate_scale" value="$(arg rate_scale)"/>
       <param name="latency" value="$(arg insole_latency)"/>
+      <param if="$(eval arg('insole_burst_max') != '')" name="burst_max"
+             value="$(arg insole_burst_max)"/>
+      <param if="$(eval arg('insole_latency_jitter') != '')" name="latency_jitter"
+             value="$(arg insole_latency_jitter)"/>
       <param name="insole_model" value="$(arg insole_model)"/>
       <param name="align_to" value="$(arg align_to)"/>
       <param name="epoch_param" value="rtmsk_sim/epoch"/>

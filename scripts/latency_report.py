@@ -3,7 +3,7 @@
 
 usage: latency_report.py BAG                       one run (a replay's or a live run's bag)
        latency_report.py --run N R BAG [--run ...] a sweep: N SO workers, replay rate R
-           [--csv DIR] [--plots DIR] [--live] [--deadline 0.5] [--skip S]
+           [--csv DIR] [--plots DIR] [--live] [--deadline 0.5] [--skip S] [--wrench-latency S]
 
 Every message keeps the sensor stamp in header.stamp and carries {name, wall time} events
 (ik_in ik_out id_in id_wrench id_start id_out so_in so_start so_out). Per event interval this
@@ -14,7 +14,8 @@ the insoles), the share of frames delivered (solved /muscle_states frames of the
 runs' /kinematics hold, their union over all runs of a sweep) and the share on time at the SO
 deadline (STATUS_DEADLINE frames are published in sequence: counted, not timed). --live (a run
 on the live simulators, whose stamps and events share the wall clock) adds sensor stamp ->
-each event. --csv writes latency.csv (one row per run and interval) and runs.csv (one row per
+ik_in, id_in, id_wrench, so_out and the insole link (each /insole sample's instant, its stamp
+less --wrench-latency, to its receipt in the bag). --csv writes latency.csv (one row per run and interval) and runs.csv (one row per
 run); --plots ecdf_<rate>x.png (end to end per N) and stages_<rate>x.png (mean per interval and
 N). Runs with Debian's /usr/bin/python3 (python3-rosbag; python3-matplotlib for --plots).
 """
@@ -37,11 +38,13 @@ DEADLINE = 4
 END = "end to end: ik_in -> so_out"
 PROC = "processing beyond the waits"
 SENSOR_END = "sensor stamp -> so_out"
+INSOLE_LINK = "insole instant -> received"
 
 
 class Run:
-    def __init__(self, workers, rate, bag):
+    def __init__(self, workers, rate, bag, wrench_latency=0.1):
         self.workers, self.rate, self.bag = workers, rate, bag
+        self.wrench_latency = wrench_latency
         self.values = {}  # interval -> [s]
         self.order = []
         self.kinematics = set()  # sensor stamps of /kinematics (units of 0.1 ms)
@@ -86,9 +89,19 @@ class Run:
                 if live and "so_out" in ev:
                     sensor = msg.header.stamp.to_sec()
                     self.add("sensor stamp -> ik_in", ev["ik_in"] - sensor)
+                    self.add("sensor stamp -> id_in", ev["id_in"] - sensor)
                     self.add("sensor stamp -> id_wrench", ev["id_wrench"] - sensor)
                     self.add(SENSOR_END, ev["so_out"] - sensor)
+            if live:
+                self.read_insoles(bag, start + skip)
         return self
+
+    def read_insoles(self, bag, start):
+        """Insole link: each sample's instant (its stamp less the link floor the driver's clock
+        adds, id_node's ~wrench_latency) -> its receipt by the recorder (the bag time, wall)."""
+        for _, msg, t in bag.read_messages(topics=["/insole/left", "/insole/right"]):
+            if t.to_sec() >= start:
+                self.add(INSOLE_LINK, t.to_sec() - (msg.header.stamp.to_sec() - self.wrench_latency))
 
     def stats(self, key):
         return ls.summary(self.values.get(key, []))
@@ -238,13 +251,15 @@ def main():
     ap.add_argument("--plots")
     ap.add_argument("--live", action="store_true")
     ap.add_argument("--skip", type=float, default=0.0)
+    ap.add_argument("--wrench-latency", type=float, default=0.1,
+                    help="s, id_node's ~wrench_latency (--live: insole instant = stamp - it)")
     args = ap.parse_args()
     specs = [(int(w), float(r), b) for w, r, b in args.run]
     if args.bag:
         specs.append((0, 1.0, args.bag))
     if not specs:
         ap.error("a BAG or --run WORKERS RATE BAG")
-    runs = [Run(w, r, b).read(args.skip, args.live) for w, r, b in specs]
+    runs = [Run(w, r, b, args.wrench_latency).read(args.skip, args.live) for w, r, b in specs]
     expected = set()
     for r in runs:
         expected |= r.kinematics

@@ -39,6 +39,8 @@ if(CATKIN_ENABLE_TESTING)
   endmacro()
 
   rtmsk_ros_gtest(test_bag_recorder test_bag_recorder.cpp ROSTEST bag_recorder.test)
+  # ~realtime_priority of the processing nodes: every thread to SCHED_FIFO (no master needed)
+  rtmsk_ros_gtest(test_realtime_priority test_realtime_priority.cpp TIMEOUT 30)
   if(ximu3_driver IN_LIST RTMSK_NODES AND ximu3_sim IN_LIST RTMSK_NODES)
     rtmsk_ros_gtest(test_ximu3_stream test_ximu3_stream.cpp ROSTEST ximu3_binary.test
                     NODES ximu3_driver ximu3_sim)

@@ -14,11 +14,21 @@
 
 namespace rtmsk::ros_layer {
 
+/// What setProcessThreadsFifo did: threads moved, threads the OS refused and the errno of the last
+/// refusal (EPERM without CAP_SYS_NICE / RLIMIT_RTPRIO).
+struct ThreadPolicyResult {
+  int moved = 0, refused = 0, error = 0;
+};
+
+/// Every thread of this process (/proc/self/task) to SCHED_FIFO at `priority` (1-99), or back to
+/// SCHED_OTHER with 0. Throws std::invalid_argument for a priority outside 0-99.
+ThreadPolicyResult setProcessThreadsFifo(int priority);
+
 /// Reads `~realtime_priority` (int, 1-99; unset or 0: normal scheduling, nothing changes) and
-/// moves every thread of this process to SCHED_FIFO at that priority. Returns the number of
-/// threads moved; the OS refusing (no CAP_SYS_NICE, RLIMIT_RTPRIO 0) is a ROS_WARN naming `node`,
-/// not an error: the node runs at normal priority. Throws std::runtime_error for a value outside
-/// 0-99.
+/// moves every thread of this process to SCHED_FIFO at that priority (setProcessThreadsFifo).
+/// Returns the number of threads moved; the OS refusing (no CAP_SYS_NICE, RLIMIT_RTPRIO 0) is a
+/// ROS_WARN naming `node`, not an error: the node runs at normal priority. Throws
+/// std::runtime_error for a value outside 0-99.
 int applyRealtimePriority(ros::NodeHandle& pnh, const std::string& node);
 
 }  // namespace rtmsk::ros_layer
