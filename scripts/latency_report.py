@@ -21,6 +21,7 @@ N). Runs with Debian's /usr/bin/python3 (python3-rosbag; python3-matplotlib for 
 """
 import argparse
 import csv
+import json
 import os
 import sys
 
@@ -132,6 +133,32 @@ def print_rate_table(rate, runs, live):
     if live:
         print("  %-36s" % "of which filter delay (stated)" +
               "".join("  %17s" % ms(ls.mean(r.filter_delay)).strip() for r in runs))
+
+
+def print_cpu(runs):
+    """CPU per frame of each process while rosbag play ran (bench --pipeline writes
+    <run bag>_cpu.json with scripts/cpu_during_play.py; runs without one are left out)."""
+    rows = []
+    for r in runs:
+        path = os.path.splitext(r.bag)[0] + "_cpu.json"
+        if os.path.exists(path) and r.kinematics:
+            with open(path) as f:
+                rows.append((r, json.load(f)))
+    if not rows:
+        return
+    names = []
+    for _, c in rows:
+        names += [n for n in sorted(c["cpu"]) if n not in names]
+    print("\nCPU while the bag played: ms per frame (user + system; % of one core)")
+    print("  %-8s %-6s" % ("workers", "rate") + "".join("  %18s" % n for n in names) +
+          "  %18s" % "all (% of 2 cores)")
+    for r, c in rows:
+        n, wall = len(r.kinematics), max(c["wall"], 1e-9)
+        cells = ["  %18s" % ("%.3f (%.0f %%)" % (1e3 * c["cpu"][k] / n, 100 * c["cpu"][k] / wall)
+                             if k in c["cpu"] else "-") for k in names]
+        total = sum(c["cpu"].values())
+        print("  %-8d %-6g" % (r.workers, r.rate) + "".join(cells) +
+              "  %18s" % ("%.3f (%.0f %%)" % (1e3 * total / n, 50 * total / wall)))
 
 
 def print_counts(runs, expected):
@@ -269,6 +296,7 @@ def main():
     for rate, rr in rates.items():
         print_rate_table(rate, rr, args.live)
     print_counts(runs, expected)
+    print_cpu(runs)
     print_targets(runs, expected, args.live)
     if args.csv:
         write_csv(args.csv, runs, expected)

@@ -11,6 +11,9 @@ if(CATKIN_ENABLE_TESTING)
   # Every package.xml key resolves on Debian 12 and scripts/apt-packages.txt installs it.
   add_test(NAME rosdep_keys COMMAND ${_rt}/rosdep_keys.sh ${RTMSK_ROOT})
   set_tests_properties(rosdep_keys PROPERTIES TIMEOUT 300)
+  # full_chain.launch's latency options (ik_filter, insole link, realtime_priority) as documented
+  add_test(NAME launch_presets COMMAND ${_rt}/launch_presets.sh ${RTMSK_ROOT})
+  set_tests_properties(launch_presets PROPERTIES TIMEOUT 120)
   catkin_add_gtest(test_timestamp_gap_counter ${_rt}/test_timestamp_gap_counter.cpp)
   if(TARGET test_timestamp_gap_counter)
     target_include_directories(test_timestamp_gap_counter PRIVATE ${RTMSK_INCLUDE})
