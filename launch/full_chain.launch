@@ -120,14 +120,14 @@
          name="rtmsk_grf_direction" value="$(arg grf_direction_must_be_ground_or_foot)"/>
   <param unless="$(eval arg('grf_shear') in ['', 'estimated', 'none'])"
          name="rtmsk_grf_shear" value="$(arg grf_shear_must_be_estimated_or_none)"/>
-  <param unless="$(eval arg('ik_filter') in ['default', 'low_delay'])"
-         name="rtmsk_ik_filter" value="$(arg ik_filter_must_be_default_or_low_delay)"/>
   <param unless="$(eval arg('setup') in ['full_chain', 'lower_body', 'upper_body_ar'])"
          name="rtmsk_setup" value="$(arg setup_must_be_full_chain_lower_body_or_upper_body_ar)"/>
   <param unless="$(eval arg('wrench_source') in ['insoles', 'forceplates'])"
          name="rtmsk_wrench_source" value="$(arg wrench_source_must_be_insoles_or_forceplates)"/>
   <param unless="$(eval arg('source') in ['sim', 'hardware', 'bag'])"
          name="rtmsk_source" value="$(arg source_must_be_sim_hardware_or_bag)"/>
+  <param unless="$(eval arg('ik_filter') in ['default', 'low_delay'])"
+         name="rtmsk_ik_filter" value="$(arg ik_filter_must_be_default_or_low_delay)"/>
   <param if="$(eval arg('source') == 'bag')" name="/use_sim_time" value="true"/>
 
   <!-- Each part's settings only where it runs: on a split chain (one master, two launches) the
