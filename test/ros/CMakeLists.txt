@@ -11,6 +11,9 @@ if(CATKIN_ENABLE_TESTING)
   # Every package.xml key resolves on Debian 12 and scripts/apt-packages.txt installs it.
   add_test(NAME rosdep_keys COMMAND ${_rt}/rosdep_keys.sh ${RTMSK_ROOT})
   set_tests_properties(rosdep_keys PROPERTIES TIMEOUT 300)
+  # full_chain.launch's latency options (ik_filter, insole link, realtime_priority) as documented
+  add_test(NAME launch_presets COMMAND ${_rt}/launch_presets.sh ${RTMSK_ROOT})
+  set_tests_properties(launch_presets PROPERTIES TIMEOUT 120)
   catkin_add_gtest(test_timestamp_gap_counter ${_rt}/test_timestamp_gap_counter.cpp)
   if(TARGET test_timestamp_gap_counter)
     target_include_directories(test_timestamp_gap_counter PRIVATE ${RTMSK_INCLUDE})
@@ -39,6 +42,8 @@ if(CATKIN_ENABLE_TESTING)
   endmacro()
 
   rtmsk_ros_gtest(test_bag_recorder test_bag_recorder.cpp ROSTEST bag_recorder.test)
+  # ~realtime_priority of the processing nodes: every thread to SCHED_FIFO (no master needed)
+  rtmsk_ros_gtest(test_realtime_priority test_realtime_priority.cpp TIMEOUT 30)
   if(ximu3_driver IN_LIST RTMSK_NODES AND ximu3_sim IN_LIST RTMSK_NODES)
     rtmsk_ros_gtest(test_ximu3_stream test_ximu3_stream.cpp ROSTEST ximu3_binary.test
                     NODES ximu3_driver ximu3_sim)
