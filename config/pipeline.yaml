@@ -24,10 +24,15 @@ ik_node:
   base_heading_axis: x
   imu_placer_setup: ""            # a lab's IMUPlacer setup: overrides the three above
   imu_ik_setup: ""                # a lab's IMUInverseKinematicsTool setup: rotations, weights, accuracy
-  filter: local_polynomial        # local_polynomial | lowpass_smooth | none
-  filter_window: 19
-  filter_degree: 4
+  # OpenSimRT's low-pass + spline at OpenSim's 6 Hz (the cutoff of OpenSim's ID tool): over
+  # 0.3 s, 0.1 s behind (README "Force plates as the wrench source": with the plates its ID is
+  # within 2 N m of OpenSim's, the local polynomial's 5 N m at the hip)
+  filter: lowpass_smooth          # lowpass_smooth | local_polynomial | none
+  filter_memory: 19               # samples (lowpass_smooth): 0.3 s at 60 Hz
+  filter_cutoff: 6.0              # Hz (lowpass_smooth)
   filter_delay: 6                 # samples: 0.1 s at 60 Hz
+  filter_window: 19               # samples (local_polynomial)
+  filter_degree: 4                # (local_polynomial)
   accuracy: 1.0e-5
   publish_tf: true
   # The root body's accelerometer (sensor_msgs/Imu linear_acceleration) gives the root translation

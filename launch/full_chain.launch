@@ -41,9 +41,10 @@
   <arg name="subject_file" default="$(find rtmsk)/config/subjects/$(arg subject).yaml"/>
   <arg name="config" default="$(find rtmsk)/config/pipeline.yaml"/>
   <arg name="hardware_config" default="$(find rtmsk)/config/hardware_lower_body.yaml"/>
-  <arg name="filter" default="local_polynomial"/>
+  <arg name="filter" default=""/>  <!-- lowpass_smooth | local_polynomial | none; empty: config -->
   <!-- ik_node's filter window and delay in samples (empty: config; 100 Hz: 31 / 10 = 100 ms);
-       lower delay, more noise: 21 / 5 = 50 ms, 15 / 3 = 30 ms (README "Latency") -->
+       lower delay, more noise: filter:=local_polynomial with 21 / 5 = 50 ms, 15 / 3 = 30 ms
+       (README "Latency") -->
   <arg name="filter_window" default=""/>
   <arg name="filter_delay" default=""/>
   <arg name="tf_prefix" default=""/>          <!-- namespace of every frame (~tf_prefix of all nodes) -->

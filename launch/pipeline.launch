@@ -7,7 +7,7 @@
        both streams. Relative paths are files in the reference data (RTMSK_DATA or ../shared/data).
        The same parts as full_chain.launch source:=sim subject:=gait2354 (sensors_sim.launch,
        processing.launch), with the model and trial as args.
-       roslaunch rtmsk pipeline.launch [workers:=4] [filter:=lowpass_smooth] [record:=true bag:=/tmp/x.bag] -->
+       roslaunch rtmsk pipeline.launch [workers:=4] [filter:=local_polynomial] [record:=true bag:=/tmp/x.bag] -->
   <arg name="model" default="opensim-models/Pipelines/Gait2354_Simbody/OutputReference/subject01_simbody.osim"/>
   <arg name="motion" default="opensim-models/Pipelines/Gait2354_Simbody/OutputReference/subject01_walk1_ik.mot"/>
   <arg name="config" default="$(find rtmsk)/config/pipeline.yaml"/>
@@ -15,7 +15,7 @@
   <arg name="ximu3_config" default="$(find rtmsk)/config/pipeline_ximu3.yaml"/>
   <arg name="insole_sim_config" default="$(find rtmsk)/config/insole_sim.yaml"/>
   <arg name="workers" default="2"/>
-  <arg name="filter" default="local_polynomial"/>
+  <arg name="filter" default=""/>  <!-- lowpass_smooth | local_polynomial | none; empty: config -->
   <arg name="rate_scale" default="1.0"/>
   <arg name="static" default="1.0"/>           <!-- s of default pose before the trial (calibration) -->
   <arg name="sensor_rate" default="60.0"/>     <!-- Hz of the trial's kinematics (subject01_walk1_ik.mot) -->

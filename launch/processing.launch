@@ -8,7 +8,7 @@
   <arg name="dynamics" default="true"/>
   <arg name="model" default=""/>
   <arg name="workers" default="2"/>
-  <arg name="filter" default="local_polynomial"/>
+  <arg name="filter" default=""/>  <!-- lowpass_smooth | local_polynomial | none; empty: config -->
   <arg name="filter_window" default=""/>      <!-- samples (empty: config) -->
   <arg name="filter_delay" default=""/>       <!-- samples (empty: config) -->
   <arg name="rate" default=""/>               <!-- Hz of the sensor sets (ik_node's filter grid) -->
@@ -27,7 +27,7 @@
 
   <node unless="$(arg only_so)" pkg="rtmsk" type="ik_node" name="ik_node" output="screen">
     <param if="$(eval arg('model') != '')" name="model" value="$(arg model)"/>
-    <param name="filter" value="$(arg filter)"/>
+    <param if="$(eval arg('filter') != '')" name="filter" value="$(arg filter)"/>
     <param if="$(eval arg('filter_window') != '')" name="filter_window" value="$(arg filter_window)"/>
     <param if="$(eval arg('filter_delay') != '')" name="filter_delay" value="$(arg filter_delay)"/>
     <param if="$(eval arg('rate') != '')" name="rate" value="$(arg rate)"/>

@@ -378,15 +378,28 @@ class IdScore {
     while (row_ + 1 < ref_.rows() &&
            std::fabs(ref_.time[row_ + 1] - t) < std::fabs(ref_.time[row_] - t))
       ++row_;
+    next_ = 0;
     return std::fabs(ref_.time[row_] - t) <= 1e-5;
+  }
+  /// The reference at t between its rows (linear, as test_forceplate_replay compares); false
+  /// outside them.
+  bool between(double t) {
+    if (ref_.rows() < 2 || t < ref_.time.front() || t > ref_.time.back()) return false;
+    const auto it = std::upper_bound(ref_.time.begin(), ref_.time.end(), t);
+    row_ = std::min<size_t>(it - ref_.time.begin(), ref_.rows() - 1) - 1;
+    next_ = (t - ref_.time[row_]) / (ref_.time[row_ + 1] - ref_.time[row_]);
+    return true;
   }
   /// ID with `loads` against the reference row of the last at().
   void record(int c, const std::vector<double>& q, const std::vector<double>& qd,
               const std::vector<double>& qdd, const std::vector<ExternalWrench>& loads) {
     ASSERT_EQ(id_.solve(q, qd, qdd, loads, tau_), Status::Ok);
-    for (size_t j = 0; j < joints_.size(); ++j)
+    for (size_t j = 0; j < joints_.size(); ++j) {
+      const size_t col = ref_.require(joints_[j] + "_moment");
+      const double r = ref_.at(row_, col);
       err_[c][j].push_back(tau_[m_.findCoordinate(joints_[j])] -
-                           ref_.at(row_, ref_.require(joints_[j] + "_moment")));
+                           (next_ > 0 ? r + next_ * (ref_.at(row_ + 1, col) - r) : r));
+    }
   }
   /// ID with the whole-body total (or `given`) split between `feet`.
   void shear(int c, const std::vector<double>& q, const std::vector<double>& qd,
@@ -418,6 +431,7 @@ class IdScore {
   std::vector<double> tau_;
   std::vector<ExternalWrench> split_;
   size_t row_ = 0;
+  double next_ = 0;  // weight of row_ + 1 (between())
 };
 
 const std::vector<std::string> kLegJoints{"hip_flexion_r", "knee_angle_r", "ankle_angle_r",
@@ -483,10 +497,10 @@ TEST(RootTranslation, StanceFootRestoresTheJointTorques) {
 
 namespace {
 
-/// The chain's kinematics offline (`custom`: another filter of the same rate instead): the trial's
-/// raw IK motion (marker IK, 60 Hz, as the simulated IMUs follow it) through ik_node's real-time
-/// filter (config/pipeline.yaml: local polynomial, window 19, degree 4, delay 6 samples at 60 Hz),
-/// each output at the instant it refers to.
+/// The chain's kinematics offline: the trial's raw IK motion (marker IK, 60 Hz, as the simulated
+/// IMUs follow it) through ik_node's local polynomial filter (window 19, degree 4, delay 6 samples
+/// at 60 Hz) or `custom` (at its own rate: the motion resampled to it), each output at the
+/// instant it refers to.
 Walk chainWalk(const Trial& trial, const Walk& opensim,
                rtmsk::filter::WindowedKernelFilter* custom = nullptr) {
   Walk w;
@@ -499,13 +513,19 @@ Walk chainWalk(const Trial& trial, const Walk& opensim,
   std::vector<size_t> cols;
   for (const auto& c : coords) cols.push_back(ik.require(c.name));
   std::vector<double> x(coords.size());
-  for (size_t i = 0; i < ik.rows(); ++i) {
+  // At the filter's rate from the motion's first time, linear between its rows (as
+  // rtmsk_synth_imu --rate gives the simulated IMUs; at the motion's own rate: its rows).
+  for (int n = 0; ik.time.front() + n / filter.rate() <= ik.time.back() + 1e-9; ++n) {
+    const double t = ik.time.front() + n / filter.rate();
+    const size_t i = std::clamp<size_t>(
+        std::upper_bound(ik.time.begin(), ik.time.end(), t + 1e-9) - ik.time.begin(), 1,
+        ik.rows() - 1);
+    const double a = std::min(1.0, (t - ik.time[i - 1]) / (ik.time[i] - ik.time[i - 1]));
     for (size_t k = 0; k < coords.size(); ++k) {
-      x[k] = ik.at(i, cols[k]);
+      x[k] = ik.at(i - 1, cols[k]) + a * (ik.at(i, cols[k]) - ik.at(i - 1, cols[k]));
       if (coords[k].motion_type == rtmsk::model::MotionType::Rotational) x[k] *= M_PI / 180;
     }
-    if (filter.push(ik.time[i], x.data(), static_cast<int>(x.size())) !=
-        rtmsk::filter::FilterStatus::kOk)
+    if (filter.push(t, x.data(), static_cast<int>(x.size())) != rtmsk::filter::FilterStatus::kOk)
       continue;
     const auto& o = filter.output();
     w.time.push_back(o.t);
@@ -637,10 +657,113 @@ TEST(RootTranslation, WhatSeparatesTheChainFromOpenSim) {
   EXPECT_EQ(qdd0, walk.qdd[0]);
 }
 
+namespace {
+
+/// ID with the plates on the chain's kinematics through each filter (root translations through
+/// it too), at the frames of `walk` in 0.62-1.45 s (the same frames for every filter: the
+/// longest delay's last output), against OpenSim's ID at its rows or, `between`, between them.
+void scorePlatesThroughFilters(
+    const Walk& walk, const Trial& trial,
+    const std::vector<std::unique_ptr<rtmsk::filter::WindowedKernelFilter>>& filters,
+    IdScore& score, bool between) {
+  const Model& m = *walk.model;
+  std::vector<Walk> chains;
+  for (auto& f : filters) chains.push_back(chainWalk(trial, walk, f.get()));
+  SimTK::State s_true = m.defaultState(), s_chain = m.defaultState();
+  for (size_t i = 0; i < walk.time.size(); ++i) {
+    const double t = walk.time[i];
+    if (t < 0.62 - 1e-6 || t > 1.45 + 1e-6 || !(between ? score.between(t) : score.at(t))) continue;
+    m.setQRaw(s_true, walk.q[i]);
+    m.system().realize(s_true, SimTK::Stage::Position);
+    for (size_t c = 0; c < chains.size(); ++c) {
+      const Walk& chain = chains[c];
+      size_t k = 0;
+      while (k + 1 < chain.time.size() && chain.time[k] < t - 1e-6) ++k;
+      ASSERT_NEAR(chain.time[k], t, 1e-6) << "filter " << c;
+      m.setQRaw(s_chain, chain.q[k]);
+      m.system().realize(s_chain, SimTK::Stage::Position);
+      const TrialLoads l = trialLoads(walk, t, s_true, s_chain);
+      score.record(static_cast<int>(c), chain.q[k], chain.qd[k], chain.qdd[k], l.moved);
+    }
+  }
+}
+
+}  // namespace
+
+TEST(RootTranslation, At100HzTheDefaultFilterMeetsIssue13WithThePlates) {
+  // ik_node runs at the sensors' 100 Hz in full_chain.launch (config/sensors_100hz.yaml): the
+  // raw IK motion resampled to 100 Hz (as rtmsk_synth_imu --rate 100 feeds the simulated IMUs),
+  // through each filter of delay <= 100 ms (the insole link latency: the kinematics are then
+  // ready no later than the wrenches), ID with the plates against OpenSim's ID (its rows
+  // interpolated), trial time 0.62-1.45 s. Per setting: the delay, the RMS per joint and the qdd
+  // noise a white 0.1 deg noise leaves (the kernel's gain: what the filter does to sensor noise).
+  using rtmsk::filter::LocalPolynomialFilter;
+  using rtmsk::filter::LowPassSmoothFilter;
+  const Trial& trial = gait2354Trial();
+  const Walk walk = loadWalk(trial, 100.0);
+  const Model& m = *walk.model;
+  const int n = static_cast<int>(m.coordinates().size());
+  std::vector<std::unique_ptr<rtmsk::filter::WindowedKernelFilter>> filters;
+  std::vector<std::string> labels;
+  const auto lowpass = [&](int memory, int delay) {
+    filters.push_back(std::make_unique<LowPassSmoothFilter>(
+        LowPassSmoothFilter::Parameters{n, 100.0, memory, 6.0, delay}));
+    labels.push_back("6 Hz lowpass_smooth " + std::to_string(memory) + " / " +
+                     std::to_string(delay));
+  };
+  const auto polynomial = [&](int window, int degree, int delay) {
+    filters.push_back(std::make_unique<LocalPolynomialFilter>(
+        LocalPolynomialFilter::Parameters{n, 100.0, window, degree, delay}));
+    labels.push_back("local polynomial " + std::to_string(window) + " / " + std::to_string(degree) +
+                     " / " + std::to_string(delay));
+  };
+  lowpass(31, 10);        // ik_node's default (config/sensors_100hz.yaml)
+  polynomial(31, 4, 10);  // the default before
+  for (int memory : {25, 29, 33}) lowpass(memory, 10);
+  for (int delay : {5, 7, 8}) lowpass(27, delay);  // (27: the window stays in the walk)
+  polynomial(23, 4, 10);
+  polynomial(23, 3, 8);
+  polynomial(17, 3, 10);
+  polynomial(21, 4, 5);  // the 50 ms option (README "Latency")
+  IdScore score(walk, trial, static_cast<int>(filters.size()), kLegJoints);
+  scorePlatesThroughFilters(walk, trial, filters, score, true);
+  ASSERT_GT(score.frames(), 80u);
+  std::printf(
+      "gait2354, plates, chain kinematics at 100 Hz through each filter, %zu frames "
+      "(N m RMS, r / l; qdd noise from 0.1 deg):\n",
+      score.frames());
+  const double sigma = 0.1 * M_PI / 180;
+  std::vector<double> worst(filters.size(), 0.0), qdd_noise(filters.size());
+  for (size_t c = 0; c < filters.size(); ++c) {
+    for (size_t j = 0; j < kLegJoints.size(); ++j) worst[c] = std::max(worst[c], score.rms(c, j));
+    qdd_noise[c] = sigma * filters[c]->kernel(2).norm();
+    std::printf(
+        "  %-30s %3.0f ms: hip %5.2f / %5.2f  knee %5.2f / %5.2f  ankle %5.2f / %5.2f"
+        "  qdd noise %.2f rad/s^2\n",
+        labels[c].c_str(), filters[c]->delay() * 1e3, score.rms(c, 0), score.rms(c, 3),
+        score.rms(c, 1), score.rms(c, 4), score.rms(c, 2), score.rms(c, 5), qdd_noise[c]);
+  }
+  // ik_node's default: within 100 ms, every sagittal joint within 2 N m (issue 13 asks 4; the
+  // former default misses it at the left hip), the best worst joint of the settings that pass no
+  // more noise, with less than twice the former default's qdd noise (1.8x) and half the 50 ms
+  // option's.
+  EXPECT_LE(filters[0]->delay(), 0.1 + 1e-12);
+  for (size_t j = 0; j < kLegJoints.size(); ++j) EXPECT_LT(score.rms(0, j), 2.0) << kLegJoints[j];
+  EXPECT_GT(score.rms(1, 3), 4.0);
+  for (size_t c = 1; c < filters.size(); ++c) {
+    if (qdd_noise[c] <= qdd_noise[0]) {
+      EXPECT_LT(worst[0], worst[c] + 0.1) << labels[c];
+    }
+  }
+  EXPECT_LT(qdd_noise[0], 2.0 * qdd_noise[1]);
+  EXPECT_LT(qdd_noise[0], 0.5 * qdd_noise.back());
+}
+
 TEST(RootTranslation, WithThePlatesTheKinematicsFilterIsWhatStays) {
   // ID with the plates on the chain's kinematics (root translations through the same filter as
-  // the rest): ik_node's filter against a centred local polynomial and OpenSimRT's 6 Hz
-  // low-pass + spline (filter::LowPassSmoothFilter), all at 60 Hz, against OpenSim's ID.
+  // the rest): ik_node's local polynomial against a centred one and OpenSimRT's 6 Hz low-pass +
+  // spline (filter::LowPassSmoothFilter; ik_node's default, config/pipeline.yaml: memory 19,
+  // delay 6 at 60 Hz), all at 60 Hz, against OpenSim's ID.
   const Trial& trial = gait2354Trial();
   const Walk walk = loadWalk(trial);
   const Model& m = *walk.model;
@@ -654,39 +777,23 @@ TEST(RootTranslation, WithThePlatesTheKinematicsFilterIsWhatStays) {
       std::make_unique<rtmsk::filter::LocalPolynomialFilter>(chainFilterParameters(n)));
   filters.push_back(std::make_unique<rtmsk::filter::LocalPolynomialFilter>(centred));
   filters.push_back(std::make_unique<rtmsk::filter::LowPassSmoothFilter>(lowpass));
-  const char* labels[] = {"ik_node's (19 / 4, delay 6: 100 ms)",
-                          "centred (19 / 4, delay 9: 150 ms)",
-                          "6 Hz lowpass_smooth (21, delay 8: 133 ms)"};
+  const rtmsk::filter::LowPassSmoothFilter::Parameters chain{n, 60.0, 19, 6.0, 6};
+  filters.push_back(std::make_unique<rtmsk::filter::LowPassSmoothFilter>(chain));
+  const char* labels[] = {
+      "local polynomial (19 / 4, delay 6: 100 ms)", "centred (19 / 4, delay 9: 150 ms)",
+      "6 Hz lowpass_smooth (21, delay 8: 133 ms)", "ik_node's 6 Hz (19, delay 6: 100 ms)"};
   IdScore score(walk, trial, static_cast<int>(filters.size()), kLegJoints);
-  // The same frames for every filter: 0.62-1.45 s (the longest delay's last output).
-  std::vector<Walk> chains;
-  for (auto& f : filters) chains.push_back(chainWalk(trial, walk, f.get()));
-  SimTK::State s_true = m.defaultState(), s_chain = m.defaultState();
-  for (size_t i = 0; i < walk.time.size(); ++i) {
-    const double t = walk.time[i];
-    if (t < 0.62 - 1e-6 || t > 1.45 + 1e-6 || !score.at(t)) continue;
-    m.setQRaw(s_true, walk.q[i]);
-    m.system().realize(s_true, SimTK::Stage::Position);
-    for (size_t c = 0; c < chains.size(); ++c) {
-      const Walk& chain = chains[c];
-      size_t k = 0;
-      while (k + 1 < chain.time.size() && chain.time[k] < t - 1e-6) ++k;
-      ASSERT_NEAR(chain.time[k], t, 1e-6) << labels[c];
-      m.setQRaw(s_chain, chain.q[k]);
-      m.system().realize(s_chain, SimTK::Stage::Position);
-      const TrialLoads l = trialLoads(walk, t, s_true, s_chain);
-      score.record(static_cast<int>(c), chain.q[k], chain.qd[k], chain.qdd[k], l.moved);
-    }
-  }
+  scorePlatesThroughFilters(walk, trial, filters, score, false);
   ASSERT_GT(score.frames(), 45u);
   std::printf("gait2354, plates, chain kinematics through each filter, %zu frames:\n",
               score.frames());
   score.print(labels);
-  // Bounds from this trial: ik_node's filter leaves the left hip above issue 13's 4 N m, the
-  // 6 Hz one is within 1.5 N m everywhere.
+  // Bounds from this trial: the local polynomial leaves the left hip above issue 13's 4 N m, the
+  // 6 Hz ones are within 1.5 N m everywhere (ik_node's: 1.5 / 1.4 hip, 1.3 / 1.2 knee).
   EXPECT_GT(score.rms(0, 3), 4.0);
   for (size_t j = 0; j < kLegJoints.size(); ++j) {
     EXPECT_LT(score.rms(1, j), 2.0) << kLegJoints[j];
     EXPECT_LT(score.rms(2, j), 1.5) << kLegJoints[j];
+    EXPECT_LT(score.rms(3, j), 1.6) << kLegJoints[j];
   }
 }

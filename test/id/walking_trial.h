@@ -87,7 +87,9 @@ inline const Trial& gait2392Trial() {
   return t;
 }
 
-inline Walk loadWalk(const Trial& trial = gait2354Trial()) {
+/// `rate_hz` > 0: frames every 1 / rate_hz s from the ID setup's first time (the splines between
+/// the motion's rows) instead of the motion's own rows.
+inline Walk loadWalk(const Trial& trial = gait2354Trial(), double rate_hz = 0) {
   Walk w;
   w.model = load(trial.model);
   io::Table ik = filter::padAndLowpass(io::readStorage(io::dataFile(trial.ik)), 6.0);
@@ -100,7 +102,13 @@ inline Walk loadWalk(const Trial& trial = gait2354Trial()) {
       for (double& v : col) v *= M_PI / 180;
     splines.emplace_back(5, ik.time, col);
   }
-  for (double t : ik.time) {
+  std::vector<double> times = ik.time;
+  if (rate_hz > 0) {
+    times.clear();
+    for (int k = 0; trial.t0 + k / rate_hz <= trial.t1 + 1e-9; ++k)
+      times.push_back(trial.t0 + k / rate_hz);
+  }
+  for (double t : times) {
     if (t < trial.t0 - 1e-9 || t > trial.t1 + 1e-9) continue;  // the ID setup's time range
     w.time.push_back(t);
     std::vector<double> q, qd, qdd;
@@ -116,8 +124,8 @@ inline Walk loadWalk(const Trial& trial = gait2354Trial()) {
   return w;
 }
 
-/// ik_node's real-time filter (config/pipeline.yaml: local polynomial, window 19, degree 4,
-/// delay 6 samples at 60 Hz).
+/// ik_node's local polynomial filter (~filter local_polynomial; config/pipeline.yaml's window 19,
+/// degree 4, delay 6 samples at 60 Hz: the chain's default before the 6 Hz lowpass_smooth).
 inline filter::LocalPolynomialFilter::Parameters chainFilterParameters(int channels) {
   filter::LocalPolynomialFilter::Parameters p;
   p.channels = channels;
