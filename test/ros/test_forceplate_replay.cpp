@@ -3,7 +3,9 @@
 // world frame) instead of the insoles, replay the bag through the processing nodes with
 // `--sto`, and compare the chain's inverse_dynamics.sto with OpenSim's offline ID of the same
 // trial (OutputReference/ResultsInverseDynamics/inverse_dynamics.sto): sagittal hip, knee and
-// ankle RMS over the walking part of the first pass (trial time 0.62-1.6 s). What differs from
+// ankle RMS over the walking part of the first pass (trial time 0.62 s to the trial's end less
+// the kinematics filter's delay: a later frame's filter window reaches past the trial's end into
+// the recording's next pass, which starts again at the first walking pose). What differs from
 // OpenSim: the kinematics (IMU orientations through ik_node's IK and real-time filter instead of
 // marker IK with a 6 Hz zero-phase low-pass) and the pelvis translations, which the IMUs'
 // orientations do not observe (their accelerations come from the pelvis IMU's accelerometer,
@@ -13,6 +15,7 @@
 #include <ros/package.h>
 #include <rosbag/bag.h>
 #include <rosbag/view.h>
+#include <rtmsk/Kinematics.h>
 #include <unistd.h>
 
 #include <cmath>
@@ -84,32 +87,51 @@ TEST(ForceplateReplay, ChainIdEqualsOpenSimsOfflineId) {
   EXPECT_GT(n["/forceplate/2/wrench"], 400u);
   EXPECT_EQ(n["/insole/left"] + n["/insole/left/wrench"], 0u) << "insoles with forceplates";
 
+  // The kinematics filter's delay (s), as ik_node states it in every /kinematics message.
+  double delay = -1;
+  {
+    rosbag::Bag bag(out, rosbag::bagmode::Read);
+    rosbag::View view(bag, rosbag::TopicQuery("/kinematics"));
+    for (const rosbag::MessageInstance& m : view) {
+      if (const auto k = m.instantiate<rtmsk::Kinematics>()) delay = k->delay;
+      break;
+    }
+  }
+  ASSERT_GE(delay, 0.0) << "no /kinematics in " << out;
   const rtmsk::io::Table id = rtmsk::io::readStorage((dir / "sto/inverse_dynamics.sto").string());
   const rtmsk::io::Table ref = rtmsk::io::readStorage(
       rtmsk::io::dataFile(std::string(kTrial) + "ResultsInverseDynamics/inverse_dynamics.sto"));
-  // Sagittal joints: hip, knee, ankle (N m RMS). Issue 13 asks 4 N m for each; the left hip is
-  // not there (the real-time filter against OpenSim's 6 Hz zero-phase one, README "Force plates
-  // as the wrench source"). Measured with the pelvis accelerometer: hip 3.8 / 6.0, knee
-  // 2.4 / 2.2, ankle 0.4 / 0.9.
+  // The walking part of the first pass whose filter windows hold this trial only.
+  const double t_end = ref.time.back() - delay;
+  std::printf("trial time 0.62-%.2f s (the filter's delay %.0f ms)\n", t_end, delay * 1e3);
+  // Sagittal joints: hip, knee, ankle (N m RMS). Issue 13 asks 4 N m for each. Measured with
+  // ik_node's 6 Hz lowpass_smooth (100 ms) and the pelvis accelerometer: hip 1.6 / 1.7, knee
+  // 1.1 / 1.2, ankle 0.5 / 0.5 (README "Force plates as the wrench source").
   const std::map<std::string, double> bound{
-      {"hip_flexion", 7.5}, {"knee_angle", 4.0}, {"ankle_angle", 1.5}};
+      {"hip_flexion", 3.0}, {"knee_angle", 2.5}, {"ankle_angle", 1.0}};
   for (const auto& [joint, b] : bound) {
     for (const char* side : {"_r", "_l"}) {
       const std::string col = joint + side + "_moment";
       const size_t ours = id.require(col), theirs = ref.require(col);
-      double sum = 0;
-      size_t count = 0;
+      double sum = 0, sum_seam = 0;
+      size_t count = 0, count_seam = 0;
       for (size_t r = 0; r < id.rows(); ++r) {
         const double t = id.time[r] > 1e8 ? id.time[r] - epoch : id.time[r];
         if (t < 0.62 || t > ref.time.back()) continue;  // the walking part of the first pass
         const double e = id.at(r, ours) - interpolate(ref, theirs, t);
+        sum_seam += e * e;
+        ++count_seam;
+        if (t > t_end + 1e-6) continue;  // (its window reaches into the next pass)
         sum += e * e;
         ++count;
       }
       ASSERT_GT(count, 80u) << "inverse_dynamics.sto misses the walking part";
       const double rms = std::sqrt(sum / static_cast<double>(count));
-      std::printf("%-16s RMS vs OpenSim's ID %.2f N m over %zu frames (bound %.1f)\n", col.c_str(),
-                  rms, count, b);
+      std::printf(
+          "%-16s RMS vs OpenSim's ID %.2f N m over %zu frames (bound %.1f; to the trial's end, "
+          "with the loop's seam in the last frames' windows: %.2f over %zu)\n",
+          col.c_str(), rms, count, b, std::sqrt(sum_seam / static_cast<double>(count_seam)),
+          count_seam);
       EXPECT_LT(rms, b) << col;
     }
   }
