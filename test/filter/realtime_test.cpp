@@ -169,9 +169,10 @@ std::array<double, 3> outputRms(WindowedKernelFilter& f, const std::vector<Sampl
   return {std::sqrt(sum[0] / n), std::sqrt(sum[1] / n), std::sqrt(sum[2] / n)};
 }
 
-// The delay/noise trade-off of ik_node's filter at the sensors' 100 Hz (README "Latency"): the
-// chain's setting (config/sensors_100hz.yaml: quartic, window 31, delay 10 = 100 ms) against the
-// lower-delay ones full_chain.launch offers (filter_window / filter_delay args). The output is
+// The delay/noise trade-off of ik_node's local polynomial at the sensors' 100 Hz (README
+// "Latency"): config/sensors_100hz.yaml's window 31, delay 10 = 100 ms (the chain's default before
+// the 6 Hz lowpass_smooth) against the lower-delay ones full_chain.launch offers
+// (filter:=local_polynomial with the filter_window / filter_delay args). The output is
 // the value `delay` samples before the newest one, fitted from fewer samples the shorter the
 // window and the closer to its end, so more of the sensor noise reaches q, qd and above all qdd
 // (the noise part, measured on a stream of noise only, 0.1 deg); the wide default window in turn
