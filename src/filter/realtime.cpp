@@ -3,6 +3,7 @@
 #include <Eigen/Dense>
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <stdexcept>
 #include <string>
 #include <vector>
@@ -92,9 +93,13 @@ FilterStatus WindowedKernelFilter::push(double t, const double* x, int size) {
     return FilterStatus::kWarmingUp;
   }
   bool produced = false;
-  // A grid point within a millionth of a step after t counts as reached: stamps that are on
-  // the grid up to rounding must not wait for the next sample (that would add one step of lag).
-  const double tolerance = 1e-6 * dt_;
+  // A grid point within rounding after t counts as reached: stamps that are on the grid up to
+  // rounding must not wait for the next sample (that adds one step of lag, and the next push then
+  // releases two grid points, of which only the newest is evaluated). Rounding is a millionth of
+  // a step, or a few of the double's steps at t's magnitude (2.4e-7 s at epoch-sized stamps of
+  // ~1.8e9 s, more than a millionth of 10 ms).
+  const double tolerance =
+      std::max(1e-6 * dt_, 8 * std::numeric_limits<double>::epsilon() * std::fabs(t));
   for (;;) {
     const double tg = t_anchor_ + static_cast<double>(next_index_) * dt_;
     if (tg > t + tolerance) break;

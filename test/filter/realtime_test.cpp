@@ -317,6 +317,36 @@ TEST(RealtimeFilters, RejectsBadSamplesKeepsStateAndNeverAllocates) {
   EXPECT_GE(warmups, 30);  // 35-sample window, ~2% drops
 }
 
+TEST(RealtimeFilters, GridStampsAtEpochTimesAreReleasedAtOnce) {
+  // ik_node's sensor sets are stamped origin + i * period at epoch-sized times (~1.8e9 s, where a
+  // double's step is 2.4e-7 s); the filter's own grid, anchored at its first stamp, meets them up
+  // to that rounding. Every set must release its own grid time at once: one left for the next
+  // set is a sample of latency, and when that set releases two, the first one's output is lost.
+  std::mt19937 rng(7);
+  std::uniform_int_distribution<int> second(0, 100000), start(0, 500);
+  for (double rate : {60.0, 100.0}) {
+    const double period = 1.0 / rate;
+    int late = 0, pushes = 0;
+    for (int run = 0; run < 50; ++run) {
+      const double origin = std::ceil((1797536000.0 + second(rng)) / period) * period;
+      const int first = start(rng);
+      LocalPolynomialFilter::Parameters p = lpfParams();
+      p.rate_hz = rate;
+      LocalPolynomialFilter f(p);
+      double x[kChannels] = {0};
+      for (int n = 0; n < 200; ++n) {
+        const double t = origin + static_cast<double>(first + n) * period;
+        const FilterStatus st = f.push(t, x, kChannels);
+        if (n < p.window - 1) continue;
+        ++pushes;
+        late += st != FilterStatus::kOk || std::fabs(f.output().t - (t - p.delay * period)) > 1e-6;
+      }
+    }
+    std::printf("%.0f Hz: %d of %d grid stamps not released at once\n", rate, late, pushes);
+    EXPECT_EQ(late, 0) << rate << " Hz";
+  }
+}
+
 TEST(RealtimeFilters, LongGapRestartsTheWindow) {
   LocalPolynomialFilter f(lpfParams());
   double x[kChannels] = {0, 0, 0};
