@@ -41,11 +41,12 @@
   <arg name="subject_file" default="$(find rtmsk)/config/subjects/$(arg subject).yaml"/>
   <arg name="config" default="$(find rtmsk)/config/pipeline.yaml"/>
   <arg name="hardware_config" default="$(find rtmsk)/config/hardware_lower_body.yaml"/>
-  <arg name="filter" default="local_polynomial"/>
+  <arg name="filter" default=""/>  <!-- lowpass_smooth | local_polynomial | none; empty: config -->
   <!-- ik_node's filter window and delay in samples (empty: config; 100 Hz: 31 / 10 = 100 ms);
-       lower delay, more noise: 21 / 5 = 50 ms, 15 / 3 = 30 ms (README "Latency") -->
-  <!-- ik_filter: default (config) | low_delay (config/filter_low_delay.yaml, 100 Hz sets: window 21,
-       delay 5 = 50 ms, the default's kind and degree); filter_window / filter_delay override both -->
+       lower delay, more noise: ik_filter:=low_delay (below) or filter:=local_polynomial with
+       21 / 5 = 50 ms, 15 / 3 = 30 ms (README "Latency") -->
+  <!-- ik_filter: default (config) | low_delay (config/filter_low_delay.yaml, 100 Hz sets: a local
+       polynomial, window 21, delay 5 = 50 ms); filter / filter_window / filter_delay override both -->
   <arg name="ik_filter" default="default"/>
   <arg name="filter_window" default=""/>
   <arg name="filter_delay" default=""/>

@@ -169,9 +169,10 @@ std::array<double, 3> outputRms(WindowedKernelFilter& f, const std::vector<Sampl
   return {std::sqrt(sum[0] / n), std::sqrt(sum[1] / n), std::sqrt(sum[2] / n)};
 }
 
-// The delay/noise trade-off of ik_node's filter at the sensors' 100 Hz (README "Latency"): the
-// chain's setting (config/sensors_100hz.yaml: quartic, window 31, delay 10 = 100 ms) against the
-// lower-delay ones full_chain.launch offers (filter_window / filter_delay args). The output is
+// The delay/noise trade-off of ik_node's local polynomial at the sensors' 100 Hz (README
+// "Latency"): config/sensors_100hz.yaml's window 31, delay 10 = 100 ms (the chain's default before
+// the 6 Hz lowpass_smooth) against the lower-delay ones full_chain.launch offers
+// (filter:=local_polynomial with the filter_window / filter_delay args). The output is
 // the value `delay` samples before the newest one, fitted from fewer samples the shorter the
 // window and the closer to its end, so more of the sensor noise reaches q, qd and above all qdd
 // (the noise part, measured on a stream of noise only, 0.1 deg); the wide default window in turn
@@ -314,6 +315,36 @@ TEST(RealtimeFilters, RejectsBadSamplesKeepsStateAndNeverAllocates) {
   }
   EXPECT_EQ(pushes.count(), 0u) << "push() allocated";
   EXPECT_GE(warmups, 30);  // 35-sample window, ~2% drops
+}
+
+TEST(RealtimeFilters, GridStampsAtEpochTimesAreReleasedAtOnce) {
+  // ik_node's sensor sets are stamped origin + i * period at epoch-sized times (~1.8e9 s, where a
+  // double's step is 2.4e-7 s); the filter's own grid, anchored at its first stamp, meets them up
+  // to that rounding. Every set must release its own grid time at once: one left for the next
+  // set is a sample of latency, and when that set releases two, the first one's output is lost.
+  std::mt19937 rng(7);
+  std::uniform_int_distribution<int> second(0, 100000), start(0, 500);
+  for (double rate : {60.0, 100.0}) {
+    const double period = 1.0 / rate;
+    int late = 0, pushes = 0;
+    for (int run = 0; run < 50; ++run) {
+      const double origin = std::ceil((1797536000.0 + second(rng)) / period) * period;
+      const int first = start(rng);
+      LocalPolynomialFilter::Parameters p = lpfParams();
+      p.rate_hz = rate;
+      LocalPolynomialFilter f(p);
+      double x[kChannels] = {0};
+      for (int n = 0; n < 200; ++n) {
+        const double t = origin + static_cast<double>(first + n) * period;
+        const FilterStatus st = f.push(t, x, kChannels);
+        if (n < p.window - 1) continue;
+        ++pushes;
+        late += st != FilterStatus::kOk || std::fabs(f.output().t - (t - p.delay * period)) > 1e-6;
+      }
+    }
+    std::printf("%.0f Hz: %d of %d grid stamps not released at once\n", rate, late, pushes);
+    EXPECT_EQ(late, 0) << rate << " Hz";
+  }
 }
 
 TEST(RealtimeFilters, LongGapRestartsTheWindow) {

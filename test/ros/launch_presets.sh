@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
 # full_chain.launch's latency options resolve to the params README "Latency" documents
-# (roslaunch --dump-params, no node started): ik_filter:=low_delay = window 21, delay 5 over the
-# default filter (its kind and degree kept), filter_window / filter_delay over the preset;
+# (roslaunch --dump-params, no node started): ik_filter:=low_delay = a local polynomial, window 21,
+# degree 4, delay 5 over the default filter (the 6 Hz lowpass_smooth), filter_window /
+# filter_delay over the preset;
 # insole_burst_max / insole_latency_jitter (a fixed simulated insole link) and realtime_priority
 # (the three processing nodes only) set nothing unless given. ctest launch_presets.
 # usage: launch_presets.sh REPO_ROOT (with the workspace sourced)
@@ -26,8 +27,9 @@ base="$(dump)"
 low="$(dump ik_filter:=low_delay)"
 expect "$low" ik_node/filter_window 21 "low_delay"
 expect "$low" ik_node/filter_delay 5 "low_delay"
-expect "$low" ik_node/filter_degree "$(value "$base" ik_node/filter_degree)" "low_delay keeps the default degree"
-expect "$low" ik_node/filter "$(value "$base" ik_node/filter)" "low_delay keeps the default kind"
+expect "$low" ik_node/filter_degree 4 "low_delay"
+expect "$low" ik_node/filter local_polynomial "low_delay"
+expect "$base" ik_node/filter lowpass_smooth "the default filter"
 over="$(dump ik_filter:=low_delay filter_window:=15 filter_delay:=3)"
 expect "$over" ik_node/filter_window 15 "filter_window over the preset"
 expect "$over" ik_node/filter_delay 3 "filter_delay over the preset"
