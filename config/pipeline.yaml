@@ -60,6 +60,7 @@ id_node:
   grf_cop_shift: 0.5              # 0..1 of the whole-body COP residual every COP moves by (0: the insoles' COPs)
   grf_cop_sigma: 0.03             # m, the whole-body COP's uncertainty in the moment split
   grf_ratio_sigma: 0.3            # the normal forces' ratio's uncertainty in the moment split
+  grf_pivot_height: 0.2           # m above the mass centre: where the feet's reactions are first taken to point (0: the mass centre)
   insole_min_force: 20.0          # N: below, an insole carries nothing and its COP is ignored (swing)
   insole_filter: false            # low-pass of force and COP (local polynomial) with a stated delay
   insole_rate: 100.0              # Hz, the insoles' sample rate (OpenGo)

@@ -193,8 +193,9 @@ void splitGroundReaction(const GroundWrench& total, const SimTK::Vec3& mass_cent
   // free fall) gives the feet no vertical share.
   const double vertical = std::max(0.0, ~up * total.force);
   const SimTK::Vec3 horizontal = horizontalOf(total.force, up);
-  // Each foot's horizontal force as if its reaction pointed from its COP at the mass centre;
-  // what these leave of the total's horizontal part is shared like the vertical.
+  // Each foot's horizontal force as if its reaction pointed from its COP at the pivot above the
+  // mass centre; what these leave of the total's horizontal part is shared like the vertical.
+  const SimTK::Vec3 pivot = mass_center + options.pivot_height * up;
   SimTK::Vec3 guessed(0);
   for (size_t i = 0; i < feet.size(); ++i) {
     if (!(share(i) > 0)) continue;
@@ -203,7 +204,7 @@ void splitGroundReaction(const GroundWrench& total, const SimTK::Vec3& mass_cent
     const double v =
         options.measured_normal ? std::max(0.0, feet[i].normal_force) : share(i) * vertical;
     w.force = v * up;
-    const SimTK::Vec3 d = mass_center - w.point;
+    const SimTK::Vec3 d = pivot - w.point;
     const double height = ~up * d;
     if (height > options.min_mass_center_height) w.force += v * horizontalOf(d, up) / height;
     guessed += horizontalOf(w.force, up);

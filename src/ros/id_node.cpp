@@ -72,6 +72,7 @@ IdNodeParams IdNodeParams::load(ros::NodeHandle& pnh) {
   pnh.param("grf_cop_shift", split.cop_shift, split.cop_shift);
   pnh.param("grf_cop_sigma", split.cop_sigma, split.cop_sigma);
   pnh.param("grf_ratio_sigma", split.ratio_sigma, split.ratio_sigma);
+  pnh.param("grf_pivot_height", split.pivot_height, split.pivot_height);
   if (!(split.cop_shift >= 0 && split.cop_shift <= 1) || !(split.cop_sigma > 0) ||
       !(split.ratio_sigma > 0))
     throw std::invalid_argument(

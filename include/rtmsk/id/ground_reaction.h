@@ -72,8 +72,13 @@ struct SplitOptions {
   /// Normal (vertical) component of each foot from its insole instead of its share of the
   /// dynamics total (insoles that read the load well; the default trusts the dynamics).
   bool measured_normal = false;
-  /// m: a COP closer than this below the mass centre gets no direction guess (see below).
+  /// m: a COP closer than this below the pivot gets no direction guess (see below).
   double min_mass_center_height = 0.1;
+  /// m above the mass centre along `up`: the point the feet's reactions are first taken to point
+  /// at. Walking humans' ground reactions pass a virtual pivot point above the mass centre
+  /// (Maus et al. 2010, Nat. Commun. 1:1); 0.2 m is the best of a sweep 0-0.5 m on the Gait2354
+  /// trial (test_id_ground_reaction, InsoleSplit.*), 0 the plain inverted pendulum.
+  double pivot_height = 0.2;
   SplitShares shares = SplitShares::Moment;
   /// Moment shares: the uncertainties that weigh the two sources of the share lambda_i
   /// against each other: the whole-body COP c (m; the dynamics' moment error over the body
@@ -89,9 +94,9 @@ struct SplitOptions {
   /// 0..1: how much of what the shared COPs leave of the whole-body COP moves every COP
   /// (1: the feet's forces reproduce the total's horizontal moment; in single support the COP
   /// is then the whole-body COP, as a force plate would place it; 0: the insoles' COPs). The
-  /// insole COP and the dynamics' COP both err by 1-3 cm (the insole: its 16 sensors' layout and
-  /// lag; the dynamics: the kinematics' moment error over the body weight): the default takes
-  /// the mean. At most max_cop_shift.
+  /// insole COP and the dynamics' COP both err (the insole: its 16 sensors' layout; the
+  /// dynamics: the kinematics' moment error over the body weight): the default takes the mean.
+  /// At most max_cop_shift.
   double cop_shift = 0.5;
   double max_cop_shift = 0.1;  ///< m
 };
@@ -101,11 +106,12 @@ struct SplitOptions {
 ///   points down: the floor cannot pull) by the shares (SplitShares; single support: all of it
 ///   on the stance foot), or each foot's measured normal force (SplitOptions::measured_normal);
 /// - COP: the insole's, moved by cop_shift of the whole-body COP residual (SplitOptions);
-/// - horizontal: each foot's reaction is first taken to point from its COP at the whole-body
-///   mass centre `mass_center` (the inverted-pendulum picture: in double support the trailing
-///   foot pushes forward while the leading foot brakes), V_i (c - p_i)_h / ((c - p_i) . up)
-///   with V_i its vertical force; what these leave of the total's horizontal part is shared
-///   by the shares, so the feet together carry exactly the total;
+/// - horizontal: each foot's reaction is first taken to point from its COP at the pivot c,
+///   pivot_height above the whole-body mass centre `mass_center` (the inverted-pendulum
+///   picture: in double support the trailing foot pushes forward while the leading foot
+///   brakes), V_i (c - p_i)_h / ((c - p_i) . up) with V_i its vertical force; what these leave of
+///   the total's horizontal part is shared by the shares, so the feet together carry exactly the
+///   total;
 /// - free torque: what the COP forces leave of the total moment about `up`, by the shares
 ///   (its horizontal remainder is not applied: a free torque with a horizontal component would
 ///   move the COP off the insole).

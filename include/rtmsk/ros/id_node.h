@@ -80,7 +80,7 @@ struct IdNodeParams {
   std::string grf_split = "moment";  ///< moment | normals (id::SplitShares)
   id::InsoleLoadOptions loads;       ///< direction, shear, split from the three above;
                                      ///< ~insole_min_force, ~grf_measured_normal, ~grf_cop_shift,
-                                     ///< ~grf_cop_sigma, ~grf_ratio_sigma
+                                     ///< ~grf_cop_sigma, ~grf_ratio_sigma, ~grf_pivot_height
   std::string root_translation = "auto";  ///< auto | stance | kinematics
   std::string wrench_source = "insoles";  ///< insoles | forceplates
   std::vector<IdInsoleParams> insoles;    ///< ~insoles (e.g. [left, right]); none with plates
