@@ -120,14 +120,12 @@ void blendShares(const std::vector<FootContact>& feet, const std::array<int, kMa
       Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, 0, kMaxMomentFeet, kMaxMomentFeet>;
   using Column = Eigen::Matrix<double, Eigen::Dynamic, 1, 0, kMaxMomentFeet, 1>;
   const double wc = 1.0 / (o.cop_sigma * o.cop_sigma), wr = 1.0 / (o.ratio_sigma * o.ratio_sigma);
+  std::array<SimTK::Vec3, kMaxMomentFeet> a;  // each loaded COP from the whole-body COP
+  for (int i = 0; i < n; ++i) a[i] = horizontalOf(feet[idx[i]].cop - cop, up);
   Square H(n, n);
   Column b(n), ones = Column::Ones(n);
   for (int i = 0; i < n; ++i) {
-    const SimTK::Vec3 ai = horizontalOf(feet[idx[i]].cop - cop, up);
-    for (int j = 0; j < n; ++j) {
-      const SimTK::Vec3 aj = horizontalOf(feet[idx[j]].cop - cop, up);
-      H(i, j) = wc * (~ai * aj) + (i == j ? wr : 0.0);
-    }
+    for (int j = 0; j < n; ++j) H(i, j) = wc * (~a[i] * a[j]) + (i == j ? wr : 0.0);
     b(i) = wr * lambda[idx[i]];
   }
   const Eigen::LLT<Square> llt(H);
@@ -206,7 +204,7 @@ void splitGroundReaction(const GroundWrench& total, const SimTK::Vec3& mass_cent
     w.force = v * up;
     const SimTK::Vec3 d = pivot - w.point;
     const double height = ~up * d;
-    if (height > options.min_mass_center_height) w.force += v * horizontalOf(d, up) / height;
+    if (height > options.min_pivot_height) w.force += v * horizontalOf(d, up) / height;
     guessed += horizontalOf(w.force, up);
   }
   SimTK::Vec3 moment_of_forces(0);

@@ -955,6 +955,30 @@ std::vector<FootContact> insoleFeet(const InsoleTrack& track, const Model& m, co
   return feet;
 }
 
+/// The live chain offline for the insole splits: the chain's kinematics and the pelvis
+/// accelerometer through ik_node's default filter (the 6 Hz lowpass_smooth of
+/// config/pipeline.yaml: memory 19, delay 6 at 60 Hz), every split of `splits` on every track of
+/// `tracks` (case track * splits.size() + split).
+void scoreInsoleSplits(const Walk& walk, const Trial& trial, const std::vector<InsoleTrack>& tracks,
+                       const std::vector<rtmsk::id::SplitOptions>& splits, IdScore& score) {
+  const int n = static_cast<int>(walk.model->coordinates().size());
+  rtmsk::filter::LowPassSmoothFilter coordinates({n, 60.0, 19, 6.0, 6}),
+      accelerometer({3, 60.0, 19, 6.0, 6});
+  const Walk chain = chainWalk(trial, walk, &coordinates);
+  const size_t k = splits.size();
+  forEachChainFrame(
+      walk, chain, score,
+      [&](const ChainFrame& f) {
+        for (size_t r = 0; r < tracks.size(); ++r) {
+          const std::vector<FootContact> feet = insoleFeet(tracks[r], *walk.model, *f.s_chain, f.t);
+          for (size_t c = 0; c < k; ++c)
+            score.shear(static_cast<int>(k * r + c), f.q, f.qd, f.qdd_acc, feet, nullptr,
+                        splits[c]);
+        }
+      },
+      &accelerometer);
+}
+
 }  // namespace
 
 TEST(InsoleSplit, TheWholeBodyCopSharesTheLoadOfMisreadingInsoles) {
@@ -969,8 +993,7 @@ TEST(InsoleSplit, TheWholeBodyCopSharesTheLoadOfMisreadingInsoles) {
   using rtmsk::id::SplitOptions;
   SplitOptions moment;
   moment.cop_shift = 0.0;
-  const SplitOptions defaults, normals = normalsSplit();
-  const SplitOptions* splits[] = {&normals, &moment, &defaults};
+  const std::vector<SplitOptions> splits{normalsSplit(), moment, SplitOptions{}};
   enum { kIdealNormals, kIdealMoment, kIdealDefault, kRealNormals, kRealMoment, kRealDefault };
   const char* labels[] = {"ideal, normals' ratio",        "ideal, whole-body COP",
                           "ideal, COP shift 0.5",         "realistic, normals' ratio",
@@ -979,22 +1002,9 @@ TEST(InsoleSplit, TheWholeBodyCopSharesTheLoadOfMisreadingInsoles) {
                           "sensor layout only, shift 0.5"};
   const Trial& trial = gait2354Trial();
   const Walk walk = loadWalk(trial);
-  const int n = static_cast<int>(walk.model->coordinates().size());
-  rtmsk::filter::LowPassSmoothFilter coordinates({n, 60.0, 19, 6.0, 6}),
-      accelerometer({3, 60.0, 19, 6.0, 6});
-  const Walk chain = chainWalk(trial, walk, &coordinates);
-  const InsoleTrack tracks[] = {insoleTrack(false), insoleTrack(true), insoleTrack(true, true)};
   IdScore score(walk, trial, 9, kLegJoints);
-  forEachChainFrame(
-      walk, chain, score,
-      [&](const ChainFrame& f) {
-        for (int r = 0; r < 3; ++r) {
-          const std::vector<FootContact> feet = insoleFeet(tracks[r], *walk.model, *f.s_chain, f.t);
-          for (int k = 0; k < 3; ++k)
-            score.shear(3 * r + k, f.q, f.qd, f.qdd_acc, feet, nullptr, *splits[k]);
-        }
-      },
-      &accelerometer);
+  scoreInsoleSplits(walk, trial, {insoleTrack(false), insoleTrack(true), insoleTrack(true, true)},
+                    splits, score);
   ASSERT_GT(score.frames(), 50u);
   std::printf("gait2354, chain kinematics + accelerometer, simulated insoles, %zu frames:\n",
               score.frames());
@@ -1030,27 +1040,13 @@ TEST(InsoleSplit, PivotAndShiftSweep) {
     names.push_back("pivot 0.2 m, shift " + std::to_string(shift).substr(0, 4));
   }
   options.emplace_back();
-  options.back().min_mass_center_height = 1e3;  // no COP below the pivot by that much
+  options.back().min_pivot_height = 1e3;  // no COP below the pivot by that much
   names.push_back("defaults without direction guesses");
   const Trial& trial = gait2354Trial();
   const Walk walk = loadWalk(trial);
-  const int n = static_cast<int>(walk.model->coordinates().size());
-  rtmsk::filter::LowPassSmoothFilter coordinates({n, 60.0, 19, 6.0, 6}),
-      accelerometer({3, 60.0, 19, 6.0, 6});
-  const Walk chain = chainWalk(trial, walk, &coordinates);
-  const InsoleTrack tracks[] = {insoleTrack(false), insoleTrack(true)};
   const int k = static_cast<int>(options.size());
   IdScore score(walk, trial, 2 * k, kLegJoints);
-  forEachChainFrame(
-      walk, chain, score,
-      [&](const ChainFrame& f) {
-        for (int r = 0; r < 2; ++r) {
-          const std::vector<FootContact> feet = insoleFeet(tracks[r], *walk.model, *f.s_chain, f.t);
-          for (int c = 0; c < k; ++c)
-            score.shear(k * r + c, f.q, f.qd, f.qdd_acc, feet, nullptr, options[c]);
-        }
-      },
-      &accelerometer);
+  scoreInsoleSplits(walk, trial, {insoleTrack(false), insoleTrack(true)}, options, score);
   std::vector<std::string> labels;
   for (const char* insoles : {"ideal, ", "realistic, "})
     for (const std::string& name : names) labels.push_back(insoles + name);

@@ -73,7 +73,7 @@ struct SplitOptions {
   /// dynamics total (insoles that read the load well; the default trusts the dynamics).
   bool measured_normal = false;
   /// m: a COP closer than this below the pivot gets no direction guess (see below).
-  double min_mass_center_height = 0.1;
+  double min_pivot_height = 0.1;
   /// m above the mass centre along `up`: the point the feet's reactions are first taken to point
   /// at. Walking humans' ground reactions pass a virtual pivot point above the mass centre
   /// (Maus et al. 2010, Nat. Commun. 1:1); 0.2 m is the best of a sweep 0-0.5 m on the Gait2354
