@@ -245,8 +245,15 @@ for i in $(seq 1 50); do [ -f )sh" +
   EXPECT_EQ(restarts, 1.0);
   EXPECT_GT(downtime, 0.0);
   EXPECT_NEAR(all_at, imu_at, 0.1) << "the IMUs did not stop together";
-  // 100 Hz grid: the grid times strictly inside the silence of every IMU.
-  EXPECT_GE(grid_gap, 100 * all_gap - 5) << "ik_node did not count the gap";
+  // 100 Hz grid: the grid times strictly inside the silence of every IMU. The bag is an
+  // imperfect witness of what ik_node received: the killed driver's last messages may still be
+  // queued for one subscriber and not the other, and after the respawn each subscriber connects
+  // to the new publisher in its own time (on a loaded machine the recorder up to ~0.2 s after
+  // ik_node: CI saw 109 grid times against a 1.20 s silence in the bag). So the count is bounded
+  // from below by the bag's silence less 0.3 s, and from above by the gap in ik_node's own
+  // output (a grid time without data publishes nothing).
+  EXPECT_GE(grid_gap, 100 * all_gap - 30) << "ik_node did not count the gap";
+  EXPECT_LE(grid_gap, 100 * gap + 1) << "ik_node counted grid times it published";
 }
 
 // Faults cut into a recorded bag, replayed: insoles silent 2 s, one IMU silent, 20x.
