@@ -63,9 +63,12 @@ struct IkNodeParams {
   /// default value whatever the model locks (ik::IKOptions::free_coordinates).
   std::vector<std::string> free_coordinates;
   // output
-  std::string filter = "local_polynomial";  ///< local_polynomial | lowpass_smooth | none
-  int filter_window = 19, filter_degree = 4, filter_delay = 6, filter_memory = 35;
-  double filter_cutoff = 6.0;
+  /// lowpass_smooth | local_polynomial | none. The defaults are config/sensors_100hz.yaml's at
+  /// the default 100 Hz rate (0.3 s memory / window, 0.1 s delay, 6 Hz: config/pipeline.yaml's
+  /// spans); the launch files always load the YAML.
+  std::string filter = "lowpass_smooth";
+  int filter_window = 31, filter_degree = 4, filter_delay = 10, filter_memory = 31;
+  double filter_cutoff = 6.0;  ///< Hz (lowpass_smooth)
   bool publish_tf = true;
   /// ~root_accelerometer: the sensor on the root body (e.g. pelvis) whose accelerometer gives
   /// the root translation accelerations (id::RootAccelerometer); empty: none (their rates stay 0).
