@@ -11,6 +11,7 @@
 #include <cstdio>
 #include <random>
 
+#include "rtmsk/filter/insole_smoother.h"
 #include "rtmsk/filter/offline.h"
 #include "rtmsk/filter/realtime.h"
 #include "rtmsk/id/ground_reaction.h"
@@ -928,6 +929,38 @@ InsoleTrack insoleTrack(bool realistic, bool layout_only = false) {
   return track;
 }
 
+/// `track` through id_node's ~insole_filter (filter::InsoleSmoother with config/pipeline.yaml's
+/// insole_filter_window 11, delay 3 at 100 Hz; force and normalised COP), each output stamped
+/// with the instant it refers to (as id_node stamps it) or, `at_instant` false, with the newest
+/// raw sample's stamp (the filter's delay left in).
+InsoleTrack smoothed(const InsoleTrack& track, bool at_instant = true) {
+  InsoleTrack out;
+  out.config = track.config;
+  rtmsk::filter::InsoleSmootherOptions o;
+  o.rate_hz = track.config.rate_hz;
+  o.window = 11;
+  o.delay = 3;
+  o.min_force = 20.0;
+  rtmsk::filter::InsoleSmoother side[2] = {rtmsk::filter::InsoleSmoother(o),
+                                           rtmsk::filter::InsoleSmoother(o)};
+  for (const auto& in : track.samples) {
+    rtmsk::sim::InsoleSynthSample s = in;
+    bool ok = true;
+    for (int k = 0; k < 2; ++k) {
+      auto& f = k == 0 ? s.frame.left : s.frame.right;
+      const Eigen::Vector2d cop(f.cop_normalised[0], f.cop_normalised[1]);
+      ok = side[k].push(in.frame.time, f.total_force_n, cop) == rtmsk::filter::FilterStatus::kOk &&
+           ok;
+      const auto& y = side[k].output();
+      f.total_force_n = y.force;
+      f.cop_normalised = {y.cop.x(), y.cop.y()};
+      s.frame.time = at_instant ? y.t : in.frame.time;
+    }
+    if (ok) out.samples.push_back(s);
+  }
+  return out;
+}
+
 /// The feet as id_node sees them at t on the chain's pose: the nearest sample's normal force
 /// at its COP on the posed insole (X_GI = X_GB X_BI, insole_sim's offsets, OpenSim body axes ->
 /// insole axes x forward, y left, z up), loaded insoles only (id_node's insole_min_force 20 N).
@@ -1020,6 +1053,37 @@ TEST(InsoleSplit, TheWholeBodyCopSharesTheLoadOfMisreadingInsoles) {
     EXPECT_LT(score.rms(kRealDefault, j), real_bound[j % 3]) << name;
     EXPECT_LT(score.rms(kRealDefault, j), (j % 3 == 2 ? 1.0 : 0.5) * score.rms(kRealNormals, j))
         << name;
+  }
+}
+
+TEST(InsoleSplit, TheInsoleFilterKeepsTheTorquesWhenStampedAtItsInstant) {
+  // id_node's ~insole_filter (the published chain's low-pass of force and COP, 30 ms delay) on
+  // the same frames: each output is paired with the kinematics of the instant it refers to, so
+  // the filter changes the torques little; paired by arrival instead, the 30 ms it lags shows.
+  // (It is off by default: on the simulated insoles it changes no joint by more than 0.4 N m,
+  // and it adds its delay to the wait for the ground reactions: README "Ground reactions".)
+  const char* labels[] = {"ideal",     "ideal, filtered",     "ideal, filtered, lagging",
+                          "realistic", "realistic, filtered", "realistic, filtered, lagging"};
+  const Trial& trial = gait2354Trial();
+  const Walk walk = loadWalk(trial);
+  IdScore score(walk, trial, 6, kLegJoints);
+  std::vector<InsoleTrack> tracks;
+  for (bool realistic : {false, true}) {
+    tracks.push_back(insoleTrack(realistic));
+    tracks.push_back(smoothed(tracks.back()));
+    tracks.push_back(smoothed(tracks[tracks.size() - 2], false));
+  }
+  scoreInsoleSplits(walk, trial, tracks, {rtmsk::id::SplitOptions{}}, score);
+  ASSERT_GT(score.frames(), 50u);
+  std::printf("gait2354, the insole filter, %zu frames:\n", score.frames());
+  score.print(labels);
+  for (int r = 0; r < 2; ++r) {
+    double lag_worst = 0.0;
+    for (size_t j = 0; j < kLegJoints.size(); ++j) {
+      EXPECT_NEAR(score.rms(3 * r + 1, j), score.rms(3 * r, j), 0.5) << labels[3 * r] << j;
+      lag_worst = std::max(lag_worst, score.rms(3 * r + 2, j) - score.rms(3 * r + 1, j));
+    }
+    EXPECT_GT(lag_worst, 1.5) << labels[3 * r];
   }
 }
 
