@@ -2,7 +2,7 @@
   <!-- Every setup of the chain from one launch file (README "Setups (full_chain.launch)"):
        roslaunch rtmsk full_chain.launch [source:=sim|hardware|bag]
                  [setup:=full_chain|lower_body|upper_body_ar]
-                 [subject:=gait2392|gait2354] [workers:=2] [rviz:=false] [sensors:=true]
+                 [subject:=gait2392|gait2354|gait10dof18musc] [workers:=2] [rviz:=false] [sensors:=true]
                  [processing:=true] [record:=false bag:=FILE]
        source   sim: the simulators play the subject's trial (sensors_sim.launch); hardware: the
                 x-IMU3 and OpenGo drivers (drivers.launch, config/hardware_lower_body.yaml);
@@ -15,7 +15,9 @@
                 webcam `device` with the intrinsics `camera_info`).
        subject  config/subjects/<subject>.yaml: model, trial, reserves, insole placement, IMUs;
                 gait2392 (default): 92 muscles, SO on the moment-arm library (fitted at first use,
-                cached in $ROS_HOME/rtmsk_cache); gait2354: 54 muscles, exact paths.
+                cached in $ROS_HOME/rtmsk_cache); gait2354: 54 muscles, exact paths;
+                gait10dof18musc: the planar 10-coordinate, 18-muscle model (another model by
+                its profile alone). subject_file:= any other profile (README "Your own model").
                 moment_arms:=library|exact overrides the profile's so_node ~moment_arms.
        sensors / processing: start the sensor level / the processing nodes (false on the machine
                 that does not run them: the chain split over two hosts on one ROS master).

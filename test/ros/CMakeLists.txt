@@ -116,6 +116,10 @@ if(CATKIN_ENABLE_TESTING)
       rtmsk_ros_gtest(test_forceplate_replay test_forceplate_replay.cpp TIMEOUT 300
                       NODES bag_recorder ik_node id_node so_node ximu3_sim ximu3_driver
                             forceplate_sim rtmsk_synth_imu rtmsk_bag_to_sto)
+      # Another model by its subject profile alone (Gait10dof18musc): plates and insoles.
+      rtmsk_ros_gtest(test_other_model_replay test_other_model_replay.cpp TIMEOUT 400
+                      NODES bag_recorder ${_chain_nodes} forceplate_sim rtmsk_bag_to_sto
+                            rtmsk_run_tool)
     endif()
     # setup:=lower_body on a bag: ./rtmsk record + replay --sto (IMUs only, kinematics only).
     rtmsk_ros_gtest(test_lower_body_replay test_lower_body_replay.cpp TIMEOUT 240
