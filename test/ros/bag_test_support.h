@@ -1,6 +1,6 @@
 // Reading recorded bags and running the record/replay scripts in the ROS tests
 // (test_record_replay, test_faults, test_forceplate_replay, test_ar_record_replay,
-// test_lower_body_replay). Not real-time.
+// test_lower_body_replay, test_other_model_replay). Not real-time.
 #pragma once
 
 #include <ros/package.h>
@@ -11,6 +11,7 @@
 #include <cstdio>
 #include <cstdlib>
 #include <filesystem>
+#include <fstream>
 #include <string>
 #include <vector>
 
@@ -50,6 +51,19 @@ inline int replayBag(const std::string& env, const std::string& bag, const std::
                      const std::string& args) {
   return run(env + ros::package::getPath("rtmsk") + "/scripts/replay_bag " + bag + " --out " + out +
              " " + args);
+}
+
+/// The simulators' epoch as `./rtmsk record` printed it into `log` ("streaming from epoch E");
+/// 0 if absent. (The bag's latched /rtmsk_sim/epoch can miss a short recording on a loaded
+/// machine.)
+inline double epochFromRecordLog(const std::string& log) {
+  std::ifstream in(log);
+  const std::string key = "streaming from epoch ";
+  double epoch = 0;
+  for (std::string line; std::getline(in, line);)
+    if (line.find(key) != std::string::npos)
+      epoch = std::atof(line.c_str() + line.find(key) + key.size());
+  return epoch;
 }
 
 /// Every message of `topic` in the bag at `path`, in the bag's order.

@@ -1,5 +1,6 @@
 // Comparing rtmsk/Kinematics streams in the ROS tests of the setups on a bag
-// (test_ar_record_replay, test_lower_body_replay): against a reference table (a simulator's
+// (test_ar_record_replay, test_lower_body_replay, test_forceplate_replay,
+// test_other_model_replay): against a reference table (a simulator's
 // rendered truth, OpenSim's IK .mot) and one stream against another (the live chain against its
 // replay). Not real-time. Angles: Kinematics.q in rad, the tables in degrees (inDegrees=yes).
 #pragma once
@@ -25,6 +26,15 @@ inline int indexOf(const std::vector<std::string>& names, const std::string& nam
   return it == names.end() ? -1 : static_cast<int>(it - names.begin());
 }
 
+/// Column `column` of `ref` at time t: linear between the rows around t (the first or last two
+/// rows outside ref's span). `ref` has at least two rows.
+inline double valueAt(const rtmsk::io::Table& ref, std::size_t column, double t) {
+  const auto hi = std::lower_bound(ref.time.begin() + 1, ref.time.end() - 1, t);
+  const std::size_t i = static_cast<std::size_t>(hi - ref.time.begin());
+  const double a = (t - ref.time[i - 1]) / (ref.time[i] - ref.time[i - 1]);
+  return (1 - a) * ref.at(i - 1, column) + a * ref.at(i, column);
+}
+
 /// Error of one rotational coordinate against a reference column (deg).
 struct ColumnError {
   double rms = 0, max = 0;  ///< deg
@@ -47,11 +57,7 @@ inline ColumnError againstTable(const std::vector<rtmsk::Kinematics>& frames,
   for (const auto& m : frames) {
     const double t = m.header.stamp.toSec() - epoch;
     if (t < std::max(from, ref.time.front()) || t > std::min(to, ref.time.back())) continue;
-    const auto hi = std::lower_bound(ref.time.begin() + 1, ref.time.end() - 1, t);
-    const std::size_t i = static_cast<std::size_t>(hi - ref.time.begin());
-    const double a = (t - ref.time[i - 1]) / (ref.time[i] - ref.time[i - 1]);
-    const double expected = (1 - a) * ref.at(i - 1, static_cast<std::size_t>(c)) +
-                            a * ref.at(i, static_cast<std::size_t>(c));
+    const double expected = valueAt(ref, static_cast<std::size_t>(c), t);
     const double d = m.q[static_cast<std::size_t>(k)] * 180 / M_PI - expected;
     sum += d * d, e.max = std::max(e.max, std::abs(d)), ++e.frames;
   }

@@ -21,13 +21,12 @@
 
 #include <cmath>
 #include <cstdio>
-#include <cstdlib>
 #include <filesystem>
-#include <fstream>
 #include <map>
 #include <string>
 
 #include "bag_test_support.h"
+#include "kinematics_test_support.h"
 #include "rtmsk/io/data_path.h"
 #include "rtmsk/io/table.h"
 
@@ -36,13 +35,6 @@ namespace {
 namespace fs = std::filesystem;
 using rtmsk::test::run;
 const char* kTrial = "opensim-models/Pipelines/Gait2354_Simbody/OutputReference/";
-
-double interpolate(const rtmsk::io::Table& t, size_t col, double time) {
-  size_t i = 1;
-  while (i + 1 < t.rows() && t.time[i] < time) ++i;
-  const double a = (time - t.time[i - 1]) / (t.time[i] - t.time[i - 1]);
-  return (1 - a) * t.at(i - 1, col) + a * t.at(i, col);
-}
 
 /// The kinematics filter's delay (s) that ik_node states in the /kinematics of a replay's bag.
 double filterDelay(const std::string& out_bag) {
@@ -73,7 +65,7 @@ std::map<std::string, double> sagittalRms(const std::string& sto, double epoch, 
       for (size_t r = 0; r < id.rows(); ++r) {
         const double t = id.time[r] > 1e8 ? id.time[r] - epoch : id.time[r];
         if (t < 0.62 || t > t_end + 1e-6) continue;
-        const double e = id.at(r, ours) - interpolate(ref, theirs, t);
+        const double e = id.at(r, ours) - rtmsk::test::valueAt(ref, theirs, t);
         sum += e * e;
         ++count;
       }
@@ -101,16 +93,8 @@ TEST(ForceplateReplay, ChainIdEqualsOpenSimsOfflineId) {
                 " ximu3_config:=" + root + "/test/ros/pipeline_ximu3_b.yaml > " + record_log +
                 " 2>&1; rc=$?; cat " + record_log + "; exit $rc"),
             0);
-  // The simulators' epoch as the recorder reports it: the bag's latched /rtmsk_sim/epoch can
-  // miss a short recording on a loaded machine (then the .sto times are stamps).
-  double epoch = 0;
-  {
-    std::ifstream in(record_log);
-    const std::string key = "streaming from epoch ";
-    for (std::string line; std::getline(in, line);)
-      if (line.find(key) != std::string::npos)
-        epoch = std::atof(line.c_str() + line.find(key) + key.size());
-  }
+  // The simulators' epoch as the recorder reports it (then the .sto times are stamps).
+  const double epoch = rtmsk::test::epochFromRecordLog(record_log);
   ASSERT_GT(epoch, 0) << "no epoch in " << record_log;
   ASSERT_EQ(run(env + root + "/scripts/replay_bag " + sensors + " --out " + out + " --sto " +
                 (dir / "sto").string() + args),

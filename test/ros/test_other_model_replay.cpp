@@ -18,9 +18,7 @@
 
 #include <cmath>
 #include <cstdio>
-#include <cstdlib>
 #include <filesystem>
-#include <fstream>
 #include <map>
 #include <string>
 #include <vector>
@@ -39,8 +37,8 @@ using rtmsk::test::run;
 const std::string kPipeline = "opensim-models/Pipelines/Gait10dof18musc/OutputReference/";
 constexpr double kFrom = 0.4, kTo = 2.5 - 0.1 - 0.011;  // s of trial time (see above)
 
-/// RMS and max of `column` of `ours` (time = stamp - epoch when it is a stamp) against `ref`
-/// interpolated linearly at each row's time, over the rows with kFrom <= time <= kTo.
+/// RMS and max of `column` of `ours` (time = stamp - epoch when it is a stamp) against `ref` at
+/// each row's time, over the rows with kFrom <= time <= kTo inside ref's span.
 rtmsk::test::ColumnError tableError(const rtmsk::io::Table& ours, const rtmsk::io::Table& ref,
                                     const std::string& column, double epoch) {
   rtmsk::test::ColumnError e;
@@ -49,42 +47,33 @@ rtmsk::test::ColumnError tableError(const rtmsk::io::Table& ours, const rtmsk::i
   for (size_t r = 0; r < ours.rows(); ++r) {
     const double t = ours.time[r] > 1e8 ? ours.time[r] - epoch : ours.time[r];
     if (t < kFrom || t > kTo || t < ref.time.front() || t > ref.time.back()) continue;
-    size_t i = 1;
-    while (i + 1 < ref.rows() && ref.time[i] < t) ++i;
-    const double w = (t - ref.time[i - 1]) / (ref.time[i] - ref.time[i - 1]);
-    const double d = ours.at(r, a) - ((1 - w) * ref.at(i - 1, b) + w * ref.at(i, b));
+    const double d = ours.at(r, a) - rtmsk::test::valueAt(ref, b, t);
     sum += d * d, e.max = std::max(e.max, std::abs(d)), ++e.frames;
   }
   e.rms = e.frames ? std::sqrt(sum / static_cast<double>(e.frames)) : INFINITY;
   return e;
 }
 
-/// The simulators' epoch as the recorder printed it (0 if absent).
-double epochFromLog(const std::string& log) {
-  std::ifstream in(log);
-  const std::string key = "streaming from epoch ";
-  double epoch = 0;
-  for (std::string line; std::getline(in, line);)
-    if (line.find(key) != std::string::npos)
-      epoch = std::atof(line.c_str() + line.find(key) + key.size());
-  return epoch;
-}
-
 class OtherModel : public testing::Test {
  protected:
+  // The offline tool on the trial's own ID setup, once for both tests (outputs into a folder of
+  // this run: the data folder may be read-only).
+  static void SetUpTestSuite() {
+    offline_dir_ = rtmsk::test::freshTestDir("rtmsk_other_model_offline");
+    if (run("rosrun rtmsk rtmsk_run_tool " +
+            rtmsk::io::dataFile(kPipeline + "ID/walk_Setup_ID.xml") + " --output-dir " +
+            offline_dir_.string()) == 0)
+      offline_id_ = rtmsk::io::readStorage((offline_dir_ / "subject01_walk_ID.sto").string());
+  }
+  static void TearDownTestSuite() { fs::remove_all(offline_dir_); }
+
   void SetUp() override {
     root_ = ros::package::getPath("rtmsk");
     ASSERT_FALSE(root_.empty()) << "package rtmsk not found (source devel/setup.bash)";
     ASSERT_NO_THROW(rtmsk::io::dataRoot()) << "reference data missing: set RTMSK_DATA";
+    ASSERT_GT(offline_id_.rows(), 100u) << "the offline ID failed (see its output above)";
     dir_ = rtmsk::test::freshTestDir("rtmsk_other_model");
     env_ = rtmsk::test::ownMasterEnv(dir_.string(), 28000);
-    // The offline tool on the trial's own ID setup (outputs into this test's folder: the data
-    // folder may be read-only).
-    ASSERT_EQ(run("rosrun rtmsk rtmsk_run_tool " +
-                  rtmsk::io::dataFile(kPipeline + "ID/walk_Setup_ID.xml") + " --output-dir " +
-                  (dir_ / "offline").string()),
-              0);
-    offline_id_ = rtmsk::io::readStorage((dir_ / "offline/subject01_walk_ID.sto").string());
   }
   void TearDown() override { fs::remove_all(dir_); }
 
@@ -100,13 +89,16 @@ class OtherModel : public testing::Test {
     EXPECT_EQ(rtmsk::test::replayBag(env_, bag, (dir_ / (name + "_out.bag")).string(),
                                      "--sto " + (dir_ / (name + "_sto")).string() + all),
               0);
-    return epochFromLog(log);
+    return rtmsk::test::epochFromRecordLog(log);
   }
 
   std::string root_, env_;
   fs::path dir_;
-  rtmsk::io::Table offline_id_;
+  static fs::path offline_dir_;
+  static rtmsk::io::Table offline_id_;
 };
+fs::path OtherModel::offline_dir_;
+rtmsk::io::Table OtherModel::offline_id_;
 
 const std::vector<std::string> kRotations{"pelvis_tilt",   "hip_flexion_r",   "knee_angle_r",
                                           "ankle_angle_r", "hip_flexion_l",   "knee_angle_l",
