@@ -14,6 +14,7 @@
 #include <cstdio>
 #include <map>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "rtmsk/io/table.h"
@@ -68,25 +69,54 @@ inline ColumnError againstTable(const std::vector<rtmsk::Kinematics>& frames,
 /// Two streams of the same inputs matched by stamp.
 struct StreamDiff {
   std::size_t common = 0, only_a = 0, only_b = 0;     ///< frames with a stamp in both / one
+  std::size_t near_gaps = 0;                          ///< frames of `a` left out (below)
   double max_abs_q = 0;                               ///< rad, over every coordinate of `common`
   double first_a = 0, first_b = 0, first_common = 0;  ///< s: first stamps
 };
 
-/// The frames of `a` and `b` with equal stamps (to 1 us) and their largest q difference.
+/// The gaps of `a`: (stamp before, stamp after) of consecutive frames more than 1.5 of its
+/// median step apart (grid times it skipped).
+inline std::vector<std::pair<double, double>> gapsOf(const std::vector<rtmsk::Kinematics>& a) {
+  std::vector<double> t, step;
+  for (const auto& m : a) t.push_back(m.header.stamp.toSec());
+  for (std::size_t i = 1; i < t.size(); ++i) step.push_back(t[i] - t[i - 1]);
+  std::vector<std::pair<double, double>> gaps;
+  if (step.empty()) return gaps;
+  std::vector<double> sorted = step;
+  std::nth_element(sorted.begin(), sorted.begin() + sorted.size() / 2, sorted.end());
+  const double median = sorted[sorted.size() / 2];
+  for (std::size_t i = 0; i < step.size(); ++i)
+    if (step[i] > 1.5 * median) gaps.emplace_back(t[i], t[i + 1]);
+  return gaps;
+}
+
+/// The frames of `a` and `b` with equal stamps (to 1 us) and their largest q difference. With
+/// `gap_span` > 0 the frames of `a` within gap_span s of a gap in `a` (a grid time it skipped)
+/// are left out (counted in near_gaps): a live ik_node skips a set whose sensors arrive later
+/// than its ~missing_timeout (by design: live does not wait; a replay waits 0.5 s), and every
+/// frame whose filter window holds that grid time then has other inputs than the replay's.
 inline StreamDiff compareStreams(const std::vector<rtmsk::Kinematics>& a,
-                                 const std::vector<rtmsk::Kinematics>& b) {
+                                 const std::vector<rtmsk::Kinematics>& b, double gap_span = 0) {
   StreamDiff d;
   std::map<long long, const rtmsk::Kinematics*> by_stamp;
   for (const auto& m : b) by_stamp[std::llround(m.header.stamp.toSec() * 1e6)] = &m;
   if (!a.empty()) d.first_a = a.front().header.stamp.toSec();
   if (!b.empty()) d.first_b = b.front().header.stamp.toSec();
+  const auto gaps = gap_span > 0 ? gapsOf(a) : std::vector<std::pair<double, double>>{};
   for (const auto& m : a) {
-    const auto it = by_stamp.find(std::llround(m.header.stamp.toSec() * 1e6));
+    const double t = m.header.stamp.toSec();
+    if (std::any_of(gaps.begin(), gaps.end(), [&](const auto& g) {
+          return t >= g.first - gap_span && t <= g.second + gap_span;
+        })) {
+      ++d.near_gaps;
+      continue;
+    }
+    const auto it = by_stamp.find(std::llround(t * 1e6));
     if (it == by_stamp.end() || it->second->q.size() != m.q.size()) {
       ++d.only_a;
       continue;
     }
-    if (d.common++ == 0) d.first_common = m.header.stamp.toSec();
+    if (d.common++ == 0) d.first_common = t;
     for (std::size_t i = 0; i < m.q.size(); ++i) {
       d.max_abs_q = std::max(d.max_abs_q, std::abs(m.q[i] - it->second->q[i]));
     }
@@ -96,17 +126,20 @@ inline StreamDiff compareStreams(const std::vector<rtmsk::Kinematics>& a,
 }
 
 /// Prints and expects: two streams of the same inputs have equal q (within `tolerance` rad) on
-/// the frames both have, and those are at least 90 % of `a`'s. Times printed relative to `epoch`.
+/// the frames both have, and those are at least 90 % of `a`'s compared frames (all but those
+/// near its gaps with `gap_span` > 0: compareStreams; at most a quarter of `a` left out).
+/// Times printed relative to `epoch`.
 inline StreamDiff expectSameStream(const char* label, const std::vector<rtmsk::Kinematics>& a,
                                    const std::vector<rtmsk::Kinematics>& b, double epoch,
-                                   double tolerance) {
-  const StreamDiff d = compareStreams(a, b);
+                                   double tolerance, double gap_span = 0) {
+  const StreamDiff d = compareStreams(a, b, gap_span);
   std::printf(
       "%s: %zu common frames (first at %.3f s; first frames at %.3f and %.3f s), %zu and %zu "
-      "frames in one only, largest q difference %.3g rad\n",
+      "frames in one only, %zu left out near gaps of the first, largest q difference %.3g rad\n",
       label, d.common, d.first_common - epoch, d.first_a - epoch, d.first_b - epoch, d.only_a,
-      d.only_b, d.max_abs_q);
-  EXPECT_GT(d.common, a.size() * 9 / 10) << label;
+      d.only_b, d.near_gaps, d.max_abs_q);
+  EXPECT_GT(d.common, (a.size() - d.near_gaps) * 9 / 10) << label;
+  EXPECT_LE(d.near_gaps, a.size() / 4) << label;
   EXPECT_LE(d.max_abs_q, tolerance) << label;
   return d;
 }

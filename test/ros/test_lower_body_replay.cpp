@@ -34,6 +34,7 @@ namespace fs = std::filesystem;
 using rtmsk::test::readTopic;
 
 constexpr double kSameTolerance = 1e-9;  // rad: the same inputs, the same IK
+constexpr double kFilterSpan = 0.35;     // s: ik_node's 100 Hz filter memory (31 samples) + 1
 const char* kReference =
     "opensim-models/Pipelines/Gait2354_Simbody/OutputReference/subject01_walk1_ik.mot";
 
@@ -88,7 +89,9 @@ TEST(LowerBodyReplay, KinematicsOnlyAsTheLiveChain) {
   const auto replay = readTopic<rtmsk::Kinematics>(out, "/kinematics");
   ASSERT_FALSE(replay.empty());
 
-  rtmsk::test::expectSameStream("live vs replay", live, replay, epoch, kSameTolerance);
+  // The live chain skips a set whose IMUs arrive > 0.1 s late (a loaded machine; the replay
+  // waits 0.5 s): the frames whose filter windows (0.31 s) hold such a grid time are left out.
+  rtmsk::test::expectSameStream("live vs replay", live, replay, epoch, kSameTolerance, kFilterSpan);
 
   const rtmsk::io::Table ref = rtmsk::io::readStorage(rtmsk::io::dataFile(kReference));
   // the first pass of the trial, once the filter has settled (as test_record_replay)
